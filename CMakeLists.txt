@@ -1,0 +1,40 @@
+# ptzcov: coverage control of PTZ camera networks (conic Voronoi laws), its service and tools.
+cmake_minimum_required(VERSION 3.25)
+project(ptzcov VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(PTZCOV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(PTZCOV_WERROR "Treat warnings as errors" OFF)
+option(PTZCOV_BUILD_TESTS "Build the tests" ON)
+option(PTZCOV_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/Warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_subdirectory(coverage)
+add_subdirectory(scenario)
+add_subdirectory(drivers)
+add_subdirectory(tools/ptzcov)
+
+if(PTZCOV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PTZCOV_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

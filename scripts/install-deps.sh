@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs every Debian package ptzcov needs to build, test, benchmark and run (Debian 12).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config clang-format
+  libeigen3-dev
+  libboost1.81-dev
+  nlohmann-json3-dev
+  libapriltag-dev
+  libopencv-dev
+  libsystemd-dev
+  libxml2-dev
+  libssl-dev
+  libpng-dev
+  libgtest-dev libgmock-dev googletest
+  libbenchmark-dev
+  clang libclang-rt-14-dev
+  python3-numpy
+  nodejs
+  wrk
+)
+if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

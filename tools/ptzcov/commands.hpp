@@ -1,0 +1,14 @@
+// The ptzcov subcommands: each takes its own arguments (after the command name) and returns
+// the process exit code.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+namespace ptzcov::cli {
+
+using Args = std::span<const std::string_view>;
+
+int run_simulate(Args args);
+
+}  // namespace ptzcov::cli

@@ -1,0 +1,50 @@
+// ptzcov: dispatches to one subcommand per capability.
+#include <cstdio>
+#include <string_view>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+
+struct Command {
+  std::string_view name;
+  int (*run)(ptzcov::cli::Args);
+  std::string_view summary;
+};
+
+constexpr Command kCommands[] = {
+    {"simulate", ptzcov::cli::run_simulate,
+     "run a coverage law offline on a scenario, print the trajectory, render PNGs"},
+};
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out, "usage: ptzcov COMMAND [ARGS...]\n\ncommands:\n");
+  for (const auto& c : kCommands) {
+    std::fprintf(out, "  %-10.*s %.*s\n", static_cast<int>(c.name.size()), c.name.data(),
+                 static_cast<int>(c.summary.size()), c.summary.data());
+  }
+  std::fprintf(out, "\n'ptzcov COMMAND --help' describes one command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return 2;
+  }
+  const std::string_view name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage(stdout);
+    return 0;
+  }
+  std::vector<std::string_view> args(argv + 2, argv + argc);
+  for (const auto& c : kCommands) {
+    if (c.name == name) return c.run(args);
+  }
+  std::fprintf(stderr, "ptzcov: unknown command '%.*s'\n", static_cast<int>(name.size()),
+               name.data());
+  print_usage(stderr);
+  return 2;
+}
