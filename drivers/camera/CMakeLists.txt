@@ -1,4 +1,8 @@
-# The camera interface every driver implements (header only for now; calibration joins it).
-add_library(ptzcov_camera INTERFACE)
-target_include_directories(ptzcov_camera INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptzcov_camera INTERFACE ptzcov_flags)
+# The camera interface every driver implements, and the calibration between native PTZ
+# coordinates and the coverage model's (v, alpha).
+add_library(ptzcov_camera
+  src/status.cpp
+  src/calibration.cpp
+  src/calibration_json.cpp)
+target_include_directories(ptzcov_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ptzcov_camera PUBLIC ptzcov_flags Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,38 @@
+// JSON form of a Calibration (the `calibration` object of ptzcovd and camsim configs).
+//
+//   {"mount": {"yaw_deg": 90, "pitch_deg": 0, "roll_deg": 0}      (or {"matrix": [[3x3]]}),
+//    "pan":   {"native": [-1, 1], "angle_deg": [-180, 180]},
+//    "tilt":  {"native": [-1, 1], "angle_deg": [-90, 0]},
+//    "zoom":  {"table": [[native_zoom, alpha_deg], ...]}}
+//
+// Angles are degrees in JSON, radians in memory. Errors throw CalibrationJsonError whose
+// message is "<field path>: <reason>", the path prefixed by the caller's `where`.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/drivers/calibration.hpp"
+
+namespace ptzcov::drivers {
+
+struct CalibrationJsonError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Building blocks, shared with the scene parser.
+double json_number(const nlohmann::json& obj, const char* key, const std::string& where);
+Eigen::Vector3d json_vec3(const nlohmann::json& value, const std::string& where);
+Eigen::Matrix3d rotation_from_json(const nlohmann::json& value, const std::string& where);
+AxisMap axis_from_json(const nlohmann::json& value, const std::string& where);
+ZoomTable zoom_table_from_json(const nlohmann::json& value, const std::string& where);
+
+// Parses and validates (validate() errors come back under `where`).
+Calibration calibration_from_json(const nlohmann::json& value, const Eigen::Vector3d& position,
+                                  const std::string& where);
+// Mount as a matrix, so a round trip is exact.
+nlohmann::json calibration_to_json(const Calibration& cal);
+
+}  // namespace ptzcov::drivers
