@@ -14,6 +14,7 @@ option(PTZCOV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(PTZCOV_WERROR "Treat warnings as errors" OFF)
 option(PTZCOV_BUILD_TESTS "Build the tests" ON)
 option(PTZCOV_BUILD_BENCH "Build the benchmarks" ON)
+option(PTZCOV_BUILD_DRIVERS "Build the camera drivers and simulator" ON)
 
 include(cmake/Warnings.cmake)
 
@@ -24,7 +25,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_subdirectory(coverage)
 add_subdirectory(scenario)
-add_subdirectory(drivers)
+add_subdirectory(render)
+if(PTZCOV_BUILD_DRIVERS)
+  add_subdirectory(drivers)
+endif()
 add_subdirectory(tools/ptzcov)
 
 if(PTZCOV_BUILD_TESTS)

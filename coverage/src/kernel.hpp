@@ -1,0 +1,60 @@
+// The diagram kernel's inputs and outputs: per-camera constants and per-cell-integral sums.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "ptzcov/coverage/camera.hpp"
+#include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/site.hpp"
+
+namespace ptzcov::coverage::detail {
+
+// A camera's constants for one pass, precomputed once instead of per cell.
+struct KernelCamera {
+  double p[3] = {0, 0, 0};
+  double v[3] = {0, 0, 0};
+  double c = 1.0;           // cos(alpha)
+  double scale = 0.0;       // unlimited: cos^kappa / (1 - c); limited: (lambda + 1) / (1 - c)
+  double R = 1.0;
+  double inv_two_sigma2 = 0.0;
+  double rmax = 0.0;        // limited effective range; +inf when lambda = 0
+  double inv_R = 1.0;
+  double a_coef = 0.0;      // lambda / ((lambda + 1) R)
+  double lambda = 0.0;
+  int lambda_int = -1;      // lambda as a small integer, or -1
+};
+
+KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing);
+
+// Sums over one camera's cell; the engine adds these up across row chunks in a fixed order.
+struct CellSums {
+  double mass = 0.0;
+  double vec[3] = {0, 0, 0};
+  double aperture = 0.0;  // limited: integral of (1 - s)(1 - a r) rho phi
+  double coverage = 0.0;
+  std::int64_t cells = 0;
+};
+
+struct PassInput {
+  const Site* site = nullptr;
+  Sensing sensing = Sensing::kUnlimited;
+  std::span<const KernelCamera> cameras;
+  Raster* raster = nullptr;  // written for the rows processed, when non-null
+};
+
+// Rows are lines of cells along x: row index iy (2-D) or iy + ny iz (3-D).
+// `sums` has one entry per camera and is added to.
+void run_rows_2d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums);
+void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums);
+
+// The x-index range [lo, hi) of a row's cells that may lie in the camera's field of view: a
+// superset (padded by a cell) of the exact set, so an explicit per-cell test stays exact.
+struct IndexRange {
+  std::int64_t lo = 0;
+  std::int64_t hi = 0;
+};
+IndexRange row_candidates(const KernelCamera& cam, Sensing sensing, double y, double z,
+                          double x_min, double dx, std::int64_t nx);
+
+}  // namespace ptzcov::coverage::detail

@@ -1,0 +1,9 @@
+#include "kernel_impl.hpp"
+
+namespace ptzcov::coverage::detail {
+
+void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums) {
+  run_rows<3>(in, row_begin, row_end, sums);
+}
+
+}  // namespace ptzcov::coverage::detail

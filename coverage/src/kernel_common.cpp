@@ -1,0 +1,126 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "kernel.hpp"
+#include "ptzcov/coverage/quality.hpp"
+
+namespace ptzcov::coverage::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Along the row x(e) = p + (e, dy, dz): forward (d.v >= 0) and inside the double cone
+// ((d.v)^2 >= c^2 |d|^2). Their intersection, the forward cone on a line, is an interval.
+struct RowCone {
+  double vx, byz, rho2, c;
+  bool contains(double e) const {
+    const double dv = e * vx + byz;
+    return dv >= 0.0 && dv * dv >= c * c * (e * e + rho2);
+  }
+};
+
+// The interval of e where the row is in the forward cone, as [lo, hi] (lo > hi: empty).
+// Boundaries can only be roots of the quadratic or of the forward condition; each piece between
+// consecutive roots is tested at an interior point and the passing pieces' hull is returned.
+void cone_interval(const RowCone& rc, double& lo, double& hi) {
+  const double A = rc.vx * rc.vx - rc.c * rc.c;
+  const double B = rc.byz * rc.vx;
+  const double C = rc.byz * rc.byz - rc.c * rc.c * rc.rho2;
+  double roots[3];
+  int n = 0;
+  if (rc.vx != 0.0) roots[n++] = -rc.byz / rc.vx;
+  bool quadratic_roots = false;
+  double q1 = 0.0, q2 = 0.0;
+  if (A != 0.0) {
+    const double disc = B * B - A * C;
+    if (disc >= 0.0) {
+      // The stable form avoids cancellation when A is tiny (axis near the cone's surface).
+      const double qs = -(B + std::copysign(std::sqrt(disc), B));
+      q1 = qs / A;
+      q2 = qs != 0.0 ? C / qs : q1;
+      roots[n++] = q1;
+      roots[n++] = q2;
+      quadratic_roots = true;
+    }
+  } else if (B != 0.0) {
+    roots[n++] = -C / (2.0 * B);
+  }
+  lo = kInf;
+  hi = -kInf;
+  if (n == 0) {
+    if (rc.contains(0.0)) lo = -kInf, hi = kInf;
+    return;
+  }
+  std::sort(roots, roots + n);
+  if (rc.contains(roots[0] - (1.0 + std::abs(roots[0])))) lo = -kInf, hi = roots[0];
+  for (int i = 0; i + 1 < n; ++i) {
+    if (rc.contains(0.5 * (roots[i] + roots[i + 1]))) {
+      lo = std::min(lo, roots[i]);
+      hi = std::max(hi, roots[i + 1]);
+    }
+  }
+  if (rc.contains(roots[n - 1] + (1.0 + std::abs(roots[n - 1])))) {
+    lo = std::min(lo, roots[n - 1]);
+    hi = kInf;
+  }
+  if (lo > hi && quadratic_roots) {
+    // A tangent line touches the cone in (at most) a point: keep it, the cell test decides.
+    lo = std::min(q1, q2);
+    hi = std::max(q1, q2);
+  }
+}
+
+}  // namespace
+
+KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
+  KernelCamera k;
+  const auto dim = camera.position.size();
+  for (Eigen::Index d = 0; d < dim; ++d) {
+    k.p[d] = camera.position[d];
+    k.v[d] = camera.direction[d];
+  }
+  const auto& p = camera.params;
+  k.c = std::cos(camera.half_angle);
+  k.R = p.R;
+  k.inv_R = 1.0 / p.R;
+  k.lambda = p.lambda;
+  if (sensing == Sensing::kUnlimited) {
+    k.scale = std::pow(k.c, p.kappa) / (1.0 - k.c);
+    k.inv_two_sigma2 = 1.0 / (2.0 * p.sigma * p.sigma);
+    k.rmax = kInf;
+  } else {
+    k.scale = (p.lambda + 1.0) / (1.0 - k.c);
+    k.a_coef = p.lambda / ((p.lambda + 1.0) * p.R);
+    k.rmax = range_limit(camera, sensing);
+    if (p.lambda == std::floor(p.lambda) && p.lambda <= 4.0) k.lambda_int = static_cast<int>(p.lambda);
+  }
+  return k;
+}
+
+IndexRange row_candidates(const KernelCamera& cam, Sensing sensing, double y, double z,
+                          double x_min, double dx, std::int64_t nx) {
+  const double dy = y - cam.p[1];
+  const double dz = z - cam.p[2];
+  const RowCone rc{cam.v[0], dy * cam.v[1] + dz * cam.v[2], dy * dy + dz * dz, cam.c};
+  double lo, hi;
+  cone_interval(rc, lo, hi);
+  if (sensing == Sensing::kLimited && std::isfinite(cam.rmax)) {
+    const double h2 = cam.rmax * cam.rmax - rc.rho2;
+    if (h2 < 0.0) return {};
+    const double h = std::sqrt(h2);
+    lo = std::max(lo, -h);
+    hi = std::min(hi, h);
+  }
+  if (!(lo <= hi)) return {};
+  // Cell j's centre is x_min + (j + 1/2) dx; widen by a cell on each side against rounding.
+  const auto to_index = [&](double e) { return (cam.p[0] + e - x_min) / dx - 0.5; };
+  const double jlo = std::isfinite(lo) ? std::floor(to_index(lo)) - 1.0 : 0.0;
+  const double jhi = std::isfinite(hi) ? std::ceil(to_index(hi)) + 2.0 : static_cast<double>(nx);
+  const double n = static_cast<double>(nx);
+  const auto a = static_cast<std::int64_t>(std::clamp(jlo, 0.0, n));
+  const auto b = static_cast<std::int64_t>(std::clamp(jhi, 0.0, n));
+  return {a, b};
+}
+
+}  // namespace ptzcov::coverage::detail

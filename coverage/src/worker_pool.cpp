@@ -1,0 +1,69 @@
+#include "worker_pool.hpp"
+
+namespace ptzcov::coverage {
+
+WorkerPool::WorkerPool(int threads) {
+  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { worker_loop(); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& task) {
+  if (count == 0) return;
+  {
+    std::lock_guard lock(mutex_);
+    task_ = &task;
+    count_ = count;
+    next_ = 0;
+    finished_ = 0;
+    error_ = nullptr;
+    ++generation_;
+  }
+  wake_.notify_all();
+  drain();
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [this] { return finished_ == count_; });
+  task_ = nullptr;
+  if (error_) std::rethrow_exception(error_);
+}
+
+// Claims tasks until none are left; shared by the caller and the workers.
+void WorkerPool::drain() {
+  std::unique_lock lock(mutex_);
+  while (task_ != nullptr && next_ < count_) {
+    const std::size_t index = next_++;
+    const auto* task = task_;
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      (*task)(index);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    if (error && !error_) error_ = error;
+    if (++finished_ == count_) done_.notify_all();
+  }
+}
+
+void WorkerPool::worker_loop() {
+  std::size_t seen = 0;
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+      if (stopping_) return;
+      seen = generation_;
+    }
+    drain();
+  }
+}
+
+}  // namespace ptzcov::coverage

@@ -1,0 +1,57 @@
+// Scenario: the offline simulator's input (spec's scenario file) as the core's types, with ids.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ptzcov/coverage/camera.hpp"
+#include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/site.hpp"
+
+namespace ptzcov::scenario {
+
+// A rejected input: `field` is a JSON path such as "cameras[2].direction".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string field, const std::string& reason)
+      : std::runtime_error(field + ": " + reason), field_(std::move(field)) {}
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+struct Scenario {
+  coverage::Site site;
+  coverage::Model model;
+  std::vector<std::string> ids;
+  std::vector<coverage::Camera> cameras;
+};
+
+struct ParseOptions {
+  std::int64_t max_cells = coverage::Grid::kDefaultMaxCells;
+  // Camera objects may carry fields this parser does not know (a camsim scene's mount, lens...).
+  bool allow_unknown_camera_fields = false;
+};
+
+// Throws ScenarioError naming the field and the reason.
+Scenario parse_scenario(const nlohmann::json& doc, const ParseOptions& options = {});
+Scenario parse_scenario_text(const std::string& text, const ParseOptions& options = {});
+
+// The pieces, for documents that embed them (daemon configuration, camsim scenes).
+coverage::Grid parse_environment(const nlohmann::json& j, const std::string& path,
+                                 std::int64_t max_cells);
+coverage::Model parse_model(const nlohmann::json& j, const std::string& path,
+                            coverage::SensingParams& defaults);
+coverage::Density parse_density(const nlohmann::json& j, const std::string& path, int dim);
+coverage::Camera parse_camera(const nlohmann::json& j, const std::string& path, int dim,
+                              const coverage::SensingParams& defaults, bool allow_unknown,
+                              std::string& id);
+
+nlohmann::json to_json(const coverage::Density& density);
+
+}  // namespace ptzcov::scenario

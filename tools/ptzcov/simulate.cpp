@@ -1,0 +1,121 @@
+// ptzcov simulate: runs a coverage law offline on a scenario and prints the spec's result JSON.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "ptzcov/coverage/engine.hpp"
+#include "ptzcov/coverage/laws.hpp"
+#include "ptzcov/render/render.hpp"
+#include "ptzcov/scenario/result.hpp"
+#include "ptzcov/scenario/scenario.hpp"
+
+namespace ptzcov::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ptzcov simulate SCENARIO.json [--iterations N] [--law discrete|continuous]\n"
+    "                       [--dt S] [--kv K] [--ka K] [--render OUT.png]\n"
+    "                       [--max-cells N] [--threads N]\n"
+    "\n"
+    "Runs the discrete-time law (24) or the continuous-time law (22) (explicit Euler) on the\n"
+    "scenario and prints {\"trajectory\": [...]} with iterations 0..N on stdout.\n"
+    "  --iterations N   steps to take (default 20)\n"
+    "  --law L          discrete (default) or continuous\n"
+    "  --dt S --kv K --ka K   Euler step and gains of (22) (defaults 0.1, 1, 1; dt*ka <= 1)\n"
+    "  --render OUT.png draw the final configuration (2-D, or 3-D seen from above)\n"
+    "  --max-cells N    cell budget (default 50000000)\n"
+    "  --threads N      worker threads (default: one per core; results do not depend on it)\n";
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw scenario::ScenarioError(path, std::string("cannot read: ") + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw scenario::ScenarioError(path, "read error");
+  return buffer.str();
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "ptzcov simulate: %s\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int run_simulate(Args args) {
+  try {
+    const ArgReader reader(args,
+                           {"--iterations", "--law", "--dt", "--kv", "--ka", "--render",
+                            "--max-cells", "--threads"},
+                           {"--help", "-h"});
+    if (reader.has("--help") || reader.has("-h")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (reader.positional().size() != 1) throw UsageError("expected one SCENARIO.json argument");
+
+    coverage::SimulationOptions options;
+    options.iterations = static_cast<int>(reader.integer("--iterations", 0, 1'000'000).value_or(20));
+    const std::string law = reader.value("--law").value_or("discrete");
+    if (law == "discrete") {
+      options.law = coverage::Law::kDiscrete;
+    } else if (law == "continuous") {
+      options.law = coverage::Law::kContinuous;
+    } else {
+      throw UsageError("--law: must be discrete or continuous, got '" + law + "'");
+    }
+    options.continuous.dt = reader.number("--dt").value_or(options.continuous.dt);
+    options.continuous.k_v = reader.number("--kv").value_or(options.continuous.k_v);
+    options.continuous.k_alpha = reader.number("--ka").value_or(options.continuous.k_alpha);
+    try {
+      coverage::validate(options.continuous);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--") + e.what());
+    }
+    scenario::ParseOptions parse;
+    parse.max_cells = reader.integer("--max-cells", 1, std::int64_t{1} << 40).value_or(parse.max_cells);
+    const int threads = static_cast<int>(reader.integer("--threads", 1, 256).value_or(0));
+    const auto render_path = reader.value("--render");
+
+    const scenario::Scenario sc =
+        scenario::parse_scenario_text(read_file(reader.positional()[0]), parse);
+    coverage::Engine engine({.threads = threads});
+    const bool show_progress = isatty(STDERR_FILENO) == 1 && options.iterations >= 10;
+    if (show_progress) {
+      options.progress = [](int done, int total) {
+        std::fprintf(stderr, "\rptzcov simulate: iteration %d/%d", done, total);
+        if (done == total) std::fputc('\n', stderr);
+      };
+    }
+    const auto trajectory = coverage::simulate(engine, sc.site, sc.model, sc.cameras, options);
+    if (render_path) {
+      const auto& last = trajectory.back();
+      render::render_png(*render_path, engine, sc.site, sc.model, last.cameras,
+                         {.title = reader.positional()[0]});
+    }
+    // Everything is computed before anything is printed: an error leaves stdout empty.
+    const std::string out = scenario::trajectory_to_json(trajectory, sc.ids, options.law).dump(1);
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    std::fputc('\n', stdout);
+    return 0;
+  } catch (const UsageError& e) {
+    return fail(std::string(e.what()) + " (see ptzcov simulate --help)");
+  } catch (const scenario::ScenarioError& e) {
+    return fail(e.what());
+  } catch (const render::RenderError& e) {
+    return fail(e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory (lower the resolution or --max-cells)");
+  }
+}
+
+}  // namespace ptzcov::cli
