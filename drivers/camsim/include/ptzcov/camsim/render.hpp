@@ -1,0 +1,30 @@
+// Renders what a simulated camera sees: the room's floor grid and walls and the scene's
+// AprilTags, through the calibration's pinhole model at the current native pose.
+//
+// Pixel coordinates are continuous with pixel (i, j) covering [i, i+1) x [j, j+1), as the
+// apriltag detector reports them: the principal point is (width/2, height/2), square pixels,
+// fy = (height/2) / tan(alpha).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "ptzcov/camsim/scene.hpp"
+
+namespace ptzcov::camsim {
+
+// Image coordinates of a site point; nullopt when it is behind the camera.
+std::optional<Eigen::Vector2d> project(const SimCamera& cam, const drivers::NativePose& pose,
+                                       const Eigen::Vector3d& point);
+
+// 8-bit BGR image of cam.width x cam.height. Tags seen edge-on or from behind, or crossing the
+// camera's plane, are not drawn (the room is convex, so nothing else can occlude them).
+cv::Mat render(const Scene& scene, const SimCamera& cam, const drivers::NativePose& pose);
+
+std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality = 90);
+
+}  // namespace ptzcov::camsim

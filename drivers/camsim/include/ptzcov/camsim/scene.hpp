@@ -1,0 +1,64 @@
+// Scene: the simulated room (a 3-D scenario of the spec) plus what each simulated camera is.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/drivers/ptz_camera.hpp"
+
+namespace ptzcov::camsim {
+
+// "<field path>: <reason>", e.g. "cameras[1].zoom.speed_native_s: must be > 0".
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kGenericPanTiltSpace =
+    "http://www.onvif.org/ver10/tptz/PanTiltSpaces/PositionGenericSpace";
+inline constexpr const char* kDegreesPanTiltSpace =
+    "http://www.onvif.org/ver10/tptz/PanTiltSpaces/SphericalPositionSpaceDegrees";
+inline constexpr const char* kGenericZoomSpace =
+    "http://www.onvif.org/ver10/tptz/ZoomSpaces/PositionGenericSpace";
+
+struct SimCamera {
+  std::string id;
+  drivers::Calibration cal;     // position, mount, native maps, zoom table
+  Eigen::Vector3d direction;    // initial view (scenario fields), unit
+  double half_angle = 0.0;      // initial alpha, radians
+  drivers::NativePose initial;  // the nearest reachable native pose to the above
+  std::string pan_tilt_space;   // URI advertised for AbsolutePanTiltPositionSpace
+  std::string zoom_space;       // URI advertised for AbsoluteZoomPositionSpace
+  double pan_speed = 0.0;       // native units per second (from degrees per second)
+  double tilt_speed = 0.0;
+  double zoom_speed = 0.0;
+  int width = 640;
+  int height = 360;
+  std::string user;
+  std::string password;
+  double clock_offset_s = 0.0;  // camera clock minus true UTC
+  drivers::DeviceInfo device;
+};
+
+struct Tag {
+  int id = 0;
+  double size = 0.0;         // edge of the black square, metres (apriltag's tagsize)
+  Eigen::Vector3d position;  // centre
+  Eigen::Matrix3d rotation;  // tag frame -> site: x right, y up on the face, z out of it
+};
+
+struct Scene {
+  nlohmann::json environment, model, density;  // passed through to ptzcovd as given
+  Eigen::Vector3d room_min, room_max;
+  std::vector<SimCamera> cameras;
+  std::vector<Tag> tags;
+};
+
+Scene parse_scene(const nlohmann::json& j);
+Scene load_scene(const std::string& path);  // file errors and JSON syntax errors too
+
+}  // namespace ptzcov::camsim
