@@ -1,0 +1,62 @@
+// One camera's SOAP transport: WS-Security and HTTP Digest negotiation, faults mapped to Status.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "ptzcov/drivers/ptz_camera.hpp"
+#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/onvif/log.hpp"
+#include "ptzcov/onvif/url.hpp"
+#include "ptzcov/soap/envelope.hpp"
+#include "ptzcov/soap/http_digest.hpp"
+
+namespace ptzcov::onvif {
+
+// What authenticated the last successful call; remembered so later calls skip the dance.
+enum class AuthMode {
+  kUnknown,
+  kWsse,    // WS-Security UsernameToken in the SOAP header was enough
+  kDigest,  // HTTP Digest was demanded (the WS-Security header is still sent alongside)
+};
+const char* to_string(AuthMode m) noexcept;
+
+class SoapClient {
+ public:
+  SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits = {});
+
+  // POSTs a SOAP 1.2 request. `authenticate` false sends no credentials unless the camera
+  // demands HTTP Digest. On kOk, `out` holds the parsed envelope.
+  drivers::Status call(const Url& url, std::string_view operation, std::string_view body_xml,
+                       bool authenticate, soap::SoapMessage& out, drivers::Deadline deadline);
+  // A GET answering a Digest challenge if one comes (snapshots). kOk needs a 2xx.
+  drivers::Status get(const Url& url, HttpResponse& out, drivers::Deadline deadline);
+
+  // Anchors the camera clock to our monotonic clock, so Created follows the camera even when
+  // our wall clock jumps.
+  void set_camera_clock(std::chrono::system_clock::time_point camera_utc,
+                        drivers::Clock::time_point observed_at);
+  std::chrono::system_clock::time_point camera_now() const;
+
+  AuthMode auth_mode() const noexcept { return mode_; }
+  void log(LogLevel level, std::string_view message) const;
+
+ private:
+  HttpResult send(const Url& url, const std::string& method, const std::string& body,
+                  std::string_view content_type, drivers::Deadline deadline, bool use_digest);
+  bool take_challenge(const HttpResponse& r, std::string& error);
+
+  std::string username_;
+  std::string password_;
+  LogSink log_;
+  HttpClient http_;
+  AuthMode mode_ = AuthMode::kUnknown;
+  std::optional<soap::DigestChallenge> challenge_;
+  std::uint32_t nc_ = 0;
+  std::optional<std::chrono::system_clock::time_point> camera_utc_;
+  drivers::Clock::time_point camera_observed_at_{};
+};
+
+}  // namespace ptzcov::onvif

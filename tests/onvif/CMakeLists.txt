@@ -1,0 +1,10 @@
+# ONVIF driver tests: response parsers on every relevant fixture, and the client over loopback
+# sockets against an in-test Beast server (fixtures, auth, broken and stalled peers).
+find_package(Boost 1.81 REQUIRED)
+add_executable(test_onvif
+  test_parsers.cpp test_url.cpp test_server.cpp test_http_client.cpp test_camera.cpp)
+target_include_directories(test_onvif PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../soap)
+target_link_libraries(test_onvif PRIVATE ptzcov_flags ptzcov_onvif Boost::headers Threads::Threads
+                                         GTest::gtest_main)
+target_compile_definitions(test_onvif PRIVATE PTZCOV_SHARED_DIR="${PTZCOV_SHARED_DIR}")
+gtest_discover_tests(test_onvif TEST_PREFIX "onvif." DISCOVERY_TIMEOUT 30)
