@@ -8,3 +8,5 @@ target_link_libraries(test_onvif PRIVATE ptzcov_flags ptzcov_onvif Boost::header
                                          GTest::gtest_main)
 target_compile_definitions(test_onvif PRIVATE PTZCOV_SHARED_DIR="${PTZCOV_SHARED_DIR}")
 gtest_discover_tests(test_onvif TEST_PREFIX "onvif." DISCOVERY_TIMEOUT 30)
+# Same Asio -Wnull-dereference false positive as drivers/onvif/src/http_client.cpp.
+set_source_files_properties(test_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
