@@ -1,0 +1,57 @@
+// SimDevice: one simulated ONVIF PTZ camera; turns HTTP requests into responses (no sockets).
+//
+// Paths: /onvif/device_service, /onvif/media_service, /onvif/ptz_service (every operation is
+// accepted on each, as gSOAP cameras do), GET /onvif/snapshot (JPEG, HTTP Digest), and the
+// unauthenticated control endpoint /camsim/fault (GET/POST/DELETE, see faults.hpp) and
+// GET /camsim/state (pose, move status, faults as JSON).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <mutex>
+#include <string>
+
+#include "ptzcov/camsim/auth.hpp"
+#include "ptzcov/camsim/faults.hpp"
+#include "ptzcov/camsim/http_types.hpp"
+#include "ptzcov/camsim/motion.hpp"
+#include "ptzcov/camsim/scene.hpp"
+#include "ptzcov/soap/xml.hpp"
+
+namespace ptzcov::camsim {
+
+// Seconds on a monotonic simulation clock; tests may drive it by hand.
+using SimClock = std::function<double()>;
+SimClock real_time_clock();
+
+class SimDevice {
+ public:
+  // `scene` must outlive the device; base_url is "http://127.0.0.1:PORT".
+  SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock);
+
+  Delivery handle(const HttpRequest& request);
+
+  const SimCamera& camera() const { return cam_; }
+  drivers::NativePose position() const;
+  // The camera's own wall clock: true UTC plus the scene's clock offset.
+  std::chrono::system_clock::time_point camera_clock() const;
+
+ private:
+  Delivery soap(const HttpRequest& request);
+  Delivery snapshot(const HttpRequest& request);
+  Delivery control(const HttpRequest& request);
+  HttpResponse operation(std::string_view ns, std::string_view op, const soap::Element& request);
+  HttpResponse absolute_move(const soap::Element& request);
+  HttpResponse unauthorized(bool stale, std::string_view reason, int status);
+
+  const Scene& scene_;
+  const SimCamera& cam_;
+  std::string base_url_;
+  SimClock now_;
+  Authenticator auth_;
+  mutable std::mutex mutex_;  // guards motion_ and faults_
+  Motion motion_;
+  Faults faults_;
+};
+
+}  // namespace ptzcov::camsim

@@ -1,0 +1,49 @@
+// Faults: misbehaviour injected into one simulated camera at run time (POST /camsim/fault).
+//
+// JSON, every field optional (a POST replaces the whole set; DELETE clears it):
+//   {"silent": true,                 read requests, never answer (the client's deadline fires)
+//    "latency_ms": 800,              answer every ONVIF/snapshot request this much later
+//    "soap_fault": {"code": "Receiver", "subcode": "ter:Action", "reason": "injected",
+//                   "operations": ["AbsoluteMove"]},   answer these operations (all if omitted)
+//                                                      with this fault, HTTP 500 (400 if Sender)
+//    "stuck_moving": true,           GetStatus reports MOVING on every axis, forever
+//    "http_status": 503}             answer every ONVIF request with a bare HTTP error
+#pragma once
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace ptzcov::camsim {
+
+struct InjectedSoapFault {
+  std::string code = "Receiver";  // env:Sender or env:Receiver, without prefix
+  std::string subcode;            // e.g. "ter:Action"; empty for none
+  std::string reason = "injected fault";
+  std::set<std::string> operations;  // body element local names; empty = every operation
+};
+
+struct Faults {
+  bool silent = false;
+  int latency_ms = 0;
+  bool stuck_moving = false;
+  int http_status = 0;
+  bool has_soap_fault = false;
+  InjectedSoapFault soap_fault;
+
+  bool applies_soap_fault(const std::string& operation) const {
+    return has_soap_fault &&
+           (soap_fault.operations.empty() || soap_fault.operations.count(operation) != 0);
+  }
+};
+
+struct FaultsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Faults parse_faults(const nlohmann::json& j);  // throws FaultsError("field: reason")
+nlohmann::json to_json(const Faults& f);
+
+}  // namespace ptzcov::camsim
