@@ -10,6 +10,7 @@ namespace ptzcov::cli {
 using Args = std::span<const std::string_view>;
 
 int run_simulate(Args args);
+int run_camsim(Args args);  // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
 int run_probe(Args args);  // tools/ptzcov/probe.cpp: query one ONVIF camera
 
 }  // namespace ptzcov::cli
