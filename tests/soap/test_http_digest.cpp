@@ -128,3 +128,27 @@ TEST(HttpDigest, ParsesTheRfc2617AuthorizationExample) {
   EXPECT_FALSE(parse_digest_authorization(R"(Digest username="x", realm="r")", error));
   EXPECT_NE(error.find("nonce"), std::string::npos);
 }
+
+TEST(HttpDigest, SessWithoutQopStillSendsTheCnonce) {
+  // Found by fuzz_digest_challenge: -sess puts the cnonce into HA1, so it must travel even
+  // when the server offered no qop, or the server cannot verify.
+  std::string error;
+  const auto list =
+      parse_www_authenticate(R"(Digest realm="r", nonce="n", algorithm=MD5-sess)", error);
+  ASSERT_TRUE(list);
+  const auto ch = select_digest_challenge(*list, error);
+  ASSERT_TRUE(ch);
+  const auto parsed =
+      parse_digest_authorization(digest_authorization(*ch, "u", "pw", "GET", "/", 1, "c"), error);
+  ASSERT_TRUE(parsed) << error;
+  EXPECT_EQ(parsed->cnonce, "c");
+  EXPECT_TRUE(verify_digest_authorization(*parsed, "GET", "pw"));
+}
+
+TEST(HttpDigest, ChallengesWithControlCharactersAreRefused) {
+  std::string error;
+  const auto list = parse_www_authenticate("Digest realm=\"r\", nonce=\"a\rb\"", error);
+  ASSERT_TRUE(list);
+  EXPECT_FALSE(select_digest_challenge(*list, error));
+  EXPECT_EQ(error, "Digest challenge contains control characters");
+}

@@ -24,6 +24,8 @@ TEST(Wsse, FormatsAndParsesUtc) {
   EXPECT_EQ(format_utc(*parse_utc("2023-05-24T21:25:05+02:00")), "2023-05-24T19:25:05.000Z");
   EXPECT_FALSE(parse_utc("2026-13-13T15:06:20Z"));
   EXPECT_FALSE(parse_utc("yesterday"));
+  EXPECT_FALSE(parse_utc("0001-01-01T00:00:00Z"));  // found by fuzzing: overflowed the clock
+  EXPECT_TRUE(parse_utc("1970-01-01T00:00:00Z"));   // what unset cameras report
   EXPECT_FALSE(parse_utc("2026-12-13T15:06:20Zjunk"));
 }
 

@@ -136,6 +136,13 @@ std::string hex_hash(DigestAlgorithm a, std::string_view data) {
   return to_hex(hash(sha ? HashAlgorithm::kSha256 : HashAlgorithm::kMd5, data));
 }
 
+bool has_control(std::string_view s) {
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == '\x7f') return true;
+  }
+  return false;
+}
+
 bool is_sess(DigestAlgorithm a) {
   return a == DigestAlgorithm::kMd5Sess || a == DigestAlgorithm::kSha256Sess;
 }
@@ -282,6 +289,11 @@ std::optional<DigestChallenge> select_digest_challenge(const std::vector<AuthCha
         continue;
       }
     }
+    // Control characters could only be echoed back by header injection; refuse the challenge.
+    if (has_control(d.realm) || has_control(d.nonce) || has_control(d.opaque)) {
+      error = "Digest challenge contains control characters";
+      continue;
+    }
     if (!best || rank(d.algorithm) > rank(best->algorithm)) best = std::move(d);
   }
   if (best) error.clear();
@@ -321,6 +333,8 @@ std::string digest_authorization(const DigestChallenge& ch, std::string_view use
   if (!ch.opaque.empty()) h += ", opaque=" + quote(ch.opaque);
   if (!qop.empty()) {
     h += ", qop=auth, nc=" + std::string(nc_buf) + ", cnonce=" + quote(cnonce);
+  } else if (is_sess(ch.algorithm)) {
+    h += ", cnonce=" + quote(cnonce);  // -sess hashes the cnonce into HA1 even without qop
   }
   return h;
 }

@@ -69,6 +69,8 @@ std::optional<std::chrono::system_clock::time_point> parse_utc(std::string_view 
       !read_int(s, 11, 2, h) || !read_int(s, 14, 2, mi) || !read_int(s, 17, 2, sec))
     return std::nullopt;
   if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 60) return std::nullopt;
+  // system_clock counts nanoseconds in 64 bits: about 1678..2262. Keep well inside it.
+  if (y < 1900 || y > 2200) return std::nullopt;
   std::size_t pos = 19;
   long long millis = 0;
   if (pos < s.size() && s[pos] == '.') {

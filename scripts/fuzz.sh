@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets in fuzz/ with clang and runs each for SECONDS (default 20),
+# seeded from the shared ONVIF fixtures. Exits non-zero if any target finds a crash.
+set -euo pipefail
+secs="${1:-20}"
+if ! [[ "$secs" =~ ^[0-9]+$ ]] || [ "$secs" -lt 1 ]; then
+  echo "usage: scripts/fuzz.sh [SECONDS]   (SECONDS per target, default 20)" >&2
+  exit 2
+fi
+root="$(cd "$(dirname "$0")/.." && pwd)"
+shared="${PTZCOV_SHARED_DIR:-$root/../shared}"
+build="${PTZCOV_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+
+cmake -S "$root/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j2
+
+# Seeds: every recorded SOAP reply, and challenge/credential headers covering each branch.
+seeds="$build/seeds"
+rm -rf "$seeds"
+mkdir -p "$seeds/soap" "$seeds/digest"
+for f in "$shared"/fixtures/onvif/agsh-onvif/* "$shared"/fixtures/onvif/bosch-flexidome-5100i/*.xml; do
+  case "$f" in *SOURCE.txt) continue ;; esac
+  cp "$f" "$seeds/soap/$(basename "$(dirname "$f")")-$(basename "$f")"
+done
+i=0
+while IFS= read -r line; do
+  printf '%s' "$line" >"$seeds/digest/seed$i"
+  i=$((i + 1))
+done <<'SEEDS'
+Digest realm="http-auth@example.org", qop="auth, auth-int", algorithm=SHA-256, nonce="7ypf/xlj9XXwfDPEoM4URrv/xwf94BcCAzFZH4GiTo0v", opaque="FQhe/qaU925kfnzjCev0ciny7QMkPqMAFRtzCUYo5tdS"
+Digest realm="testrealm@host.com", qop="auth,auth-int", nonce="dcd98b7102dd2f0e8b11d0f600bfb0c093", opaque="5ccc069c403ebaf9f0171e9517f40e41"
+Basic realm="cam", Negotiate abc+/==, Digest realm="a \"q\" \\ r",nonce=xyz,stale=TRUE,algorithm=MD5-sess
+Digest username="Mufasa", realm="testrealm@host.com", nonce="dcd98b7102dd2f0e8b11d0f600bfb0c093", uri="/dir/index.html", qop=auth, nc=00000001, cnonce="0a4f113b", response="6629fae49393a05397450978507c4ef1", opaque="5ccc069c403ebaf9f0171e9517f40e41"
+SEEDS
+
+status=0
+for target in fuzz_soap_response fuzz_digest_challenge; do
+  case "$target" in
+    fuzz_soap_response) seed="$seeds/soap" ;;
+    *) seed="$seeds/digest" ;;
+  esac
+  corpus="$build/corpus/$target"
+  mkdir -p "$corpus" "$build/crashes"
+  echo "== $target for ${secs}s"
+  if ! "$build/$target" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -print_final_stats=1 -artifact_prefix="$build/crashes/$target-" "$corpus" "$seed" \
+      2>"$build/$target.log"; then
+    echo "!! $target failed; see $build/$target.log and $build/crashes/" >&2
+    tail -n 40 "$build/$target.log" >&2
+    status=1
+  else
+    grep -E '^stat::number_of_executed_units|^#[0-9]+.*DONE' "$build/$target.log" | tail -n 2 || true
+  fi
+done
+exit "$status"
