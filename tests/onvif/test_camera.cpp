@@ -126,8 +126,9 @@ struct Rig {
     auto c = cam;
     server = std::make_unique<TestServer>([c](const ServerRequest& r) { return (*c)(r); });
   }
-  OnvifCamera camera(std::string password = "secret") {
+  OnvifCamera camera(std::string password = "secret", AuthPreference pref = AuthPreference::kAuto) {
     OnvifConfig cfg;
+    cfg.auth = pref;
     cfg.device_url = server->url();
     cfg.username = "admin";
     cfg.password = std::move(password);
@@ -412,4 +413,37 @@ TEST(OnvifCamera, SnapshotThatIsNotAJpeg) {
   const auto s = cam.snapshot(jpeg, in(2s));
   EXPECT_EQ(s.code, StatusCode::kBadResponse);
   EXPECT_NE(s.message.find("FF D8 FF"), std::string::npos);
+}
+
+TEST(OnvifCamera, DigestPreferenceSendsNoUsernameToken) {
+  Rig rig;
+  rig.cam->auth = Auth::kDigest;
+  rig.start();
+  OnvifCamera cam = rig.camera("secret", AuthPreference::kDigest);
+  const auto s = cam.connect(in(5s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
+  for (const auto& r : rig.server->requests()) {
+    EXPECT_EQ(r.body.find("UsernameToken"), std::string::npos) << r.soap_op;
+  }
+}
+
+TEST(OnvifCamera, RefusedUsernameTokenWithADigestChallengeFallsBackToDigest) {
+  Rig rig;
+  rig.cam->auth = Auth::kDigest;
+  rig.cam->hook = [](const ServerRequest& r) -> std::optional<ServerReply> {
+    if (r.soap_op == "GetSystemDateAndTime" || r.body.find("UsernameToken") == std::string::npos)
+      return std::nullopt;
+    ServerReply rep =
+        ServerReply::soap(soap::build_fault("s:Sender", "ter:NotAuthorized", "clock skew"), 400);
+    rep.headers.emplace_back(
+        "WWW-Authenticate",
+        soap::make_digest_challenge("cam", "fixednonce", soap::DigestAlgorithm::kSha256));
+    return rep;
+  };
+  rig.start();
+  OnvifCamera cam = rig.camera();
+  const auto s = cam.connect(in(5s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
 }

@@ -37,7 +37,7 @@ bool in_range(double v, const drivers::Range& r) {
 
 OnvifCamera::OnvifCamera(OnvifConfig config)
     : config_(std::move(config)),
-      soap_(config_.username, config_.password, config_.log, config_.limits) {
+      soap_(config_.username, config_.password, config_.log, config_.limits, config_.auth) {
   if (auto u = parse_url(config_.device_url, url_error_)) device_url_ = *u;
 }
 

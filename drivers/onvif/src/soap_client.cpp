@@ -61,11 +61,13 @@ const char* to_string(AuthMode m) noexcept {
   return "unknown";
 }
 
-SoapClient::SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits)
+SoapClient::SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits,
+                       AuthPreference preference)
     : username_(std::move(username)),
       password_(std::move(password)),
       log_(std::move(log)),
-      http_(limits) {}
+      http_(limits),
+      preference_(preference) {}
 
 void SoapClient::log(LogLevel level, std::string_view message) const {
   if (log_) log_(level, message);
@@ -119,13 +121,17 @@ HttpResult SoapClient::send(const Url& url, const std::string& method, const std
 Status SoapClient::call(const Url& url, std::string_view operation, std::string_view body_xml,
                         bool authenticate, soap::SoapMessage& out, drivers::Deadline deadline) {
   const bool have_credentials = !username_.empty();
-  const bool wsse = authenticate && have_credentials;
-  std::string header;
-  if (wsse) {
-    header =
-        soap::security_header_xml(soap::make_username_token(username_, password_, camera_now()));
-  }
-  const std::string envelope = soap::build_envelope(body_xml, header);
+  bool wsse =
+      authenticate && have_credentials && preference_ != AuthPreference::kDigest && !wsse_refused_;
+  auto make_envelope = [&](bool with_wsse) {
+    std::string header;
+    if (with_wsse) {
+      header =
+          soap::security_header_xml(soap::make_username_token(username_, password_, camera_now()));
+    }
+    return soap::build_envelope(body_xml, header);
+  };
+  std::string envelope = make_envelope(wsse);
   const std::string content_type =
       "application/soap+xml; charset=utf-8; action=\"" + std::string(operation) + "\"";
   const std::string op(operation.substr(operation.rfind('/') + 1));
@@ -134,11 +140,22 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
       have_credentials && challenge_.has_value() && (mode_ == AuthMode::kDigest || !authenticate);
   HttpResult r = send(url, "POST", envelope, content_type, deadline, digest);
   // A 401 with a Digest challenge: answer it (again, if our nonce went stale), resending the
-  // full body. Two rounds at most, so a camera that keeps refusing cannot loop us.
-  for (int round = 0; round < 2 && r.ok() && r.response.status == 401 && have_credentials;
-       ++round) {
+  // full body. Two rounds at most, so a camera that keeps refusing cannot loop us. A refused
+  // UsernameToken that comes with a Digest challenge gets one digest-only retry.
+  for (int round = 0; round < 2 && r.ok() && have_credentials; ++round) {
+    const bool challenged = r.response.status == 401;
+    const bool wsse_refused = wsse && !digest && r.response.status != 401 &&
+                              !r.response.header("WWW-Authenticate").empty() &&
+                              r.response.status >= 400;
+    if (!challenged && !wsse_refused) break;
     std::string why;
     if (!take_challenge(r.response, why)) break;
+    if (wsse_refused) {
+      wsse = false;
+      wsse_refused_ = true;  // remembered: this camera wants Digest alone
+      envelope = make_envelope(false);
+      log(LogLevel::kInfo, op + ": WS-Security refused; trying HTTP Digest alone");
+    }
     digest = true;
     log(LogLevel::kDebug, op + ": answering an HTTP Digest challenge (" +
                               std::string(soap::to_string(challenge_->algorithm)) + ")");
@@ -156,14 +173,18 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
   if (out.kind == soap::SoapKind::kFault) {
     s.fault_code = out.fault.code;
     s.fault_subcode = out.fault.subcode;
-    const bool auth = is_auth_fault(out.fault);
+    const bool auth = is_auth_fault(out.fault) || http == 401;
     s.code = auth ? StatusCode::kAuthFailed : StatusCode::kSoapFault;
-    s.message =
-        op + ": SOAP fault " + out.fault.code +
-        (out.fault.subcode.empty() ? "" : "/" + out.fault.subcode) +
-        (out.fault.reason.empty() ? "" : ": " + out.fault.reason) +
-        (auth ? " (credentials rejected, " + std::string(digest ? "digest" : "ws-security") + ")"
-              : "");
+    s.message = op + ": SOAP fault " + out.fault.code +
+                (out.fault.subcode.empty() ? "" : "/" + out.fault.subcode) +
+                (out.fault.reason.empty() ? "" : ": " + out.fault.reason);
+    if (auth) {
+      s.message += std::string(" (credentials rejected, ") +
+                   (digest ? "http-digest"
+                    : wsse ? "ws-security"
+                           : "none sent") +
+                   ")";
+    }
   } else if (http == 401) {
     s.code = StatusCode::kAuthFailed;
     s.message =

@@ -18,6 +18,7 @@ struct OnvifConfig {
   std::string username;    // empty = no authentication
   std::string password;
   std::string profile_token;  // empty = first profile with a PTZ configuration
+  AuthPreference auth = AuthPreference::kAuto;
   LogSink log;
   HttpLimits limits;
   // settle(): position considered stable when successive polls differ by at most this much

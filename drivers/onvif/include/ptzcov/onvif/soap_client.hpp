@@ -23,9 +23,15 @@ enum class AuthMode {
 };
 const char* to_string(AuthMode m) noexcept;
 
+// Which mechanism to offer first. kAuto: WS-Security, then HTTP Digest when challenged (or when
+// WS-Security is refused and a Digest challenge comes with the refusal). kDigest: never send a
+// UsernameToken (for cameras whose WS-Security check is broken, e.g. by clock trouble).
+enum class AuthPreference { kAuto, kDigest };
+
 class SoapClient {
  public:
-  SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits = {});
+  SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits = {},
+             AuthPreference preference = AuthPreference::kAuto);
 
   // POSTs a SOAP 1.2 request. `authenticate` false sends no credentials unless the camera
   // demands HTTP Digest. On kOk, `out` holds the parsed envelope.
@@ -52,7 +58,9 @@ class SoapClient {
   std::string password_;
   LogSink log_;
   HttpClient http_;
+  AuthPreference preference_;
   AuthMode mode_ = AuthMode::kUnknown;
+  bool wsse_refused_ = false;
   std::optional<soap::DigestChallenge> challenge_;
   std::uint32_t nc_ = 0;
   std::optional<std::chrono::system_clock::time_point> camera_utc_;
