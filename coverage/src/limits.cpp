@@ -48,17 +48,22 @@ Eigen::VectorXd clamp_to_pan_tilt(const PanTiltLimit& limit, const Eigen::Vector
   if (v.size() == 2) return from_pan_tilt(limit, {pan, 0.0});
   if (inside) return from_pan_tilt(limit, {pan, std::clamp(pt.tilt, limit.tilt_min, limit.tilt_max)});
   // Outside the pan range the nearest point lies on a boundary meridian (a great half-circle
-  // through the up axis); on each, the nearest tilt is the projection clamped to the range.
+  // through the up axis). On each, closeness is cos(tilt - t*) for the projection's angle t*,
+  // which may lie beyond +-90 degrees, so the nearest tilt is t* if in range, else the end
+  // nearer around the circle: compare the candidates directly.
   const Eigen::VectorXd up = limit.frame.col(2);
   Eigen::VectorXd best;
   double best_dot = -2.0;
   for (const double b : {limit.pan_min, limit.pan_max}) {
     const Eigen::VectorXd h = std::cos(b) * limit.frame.col(0) + std::sin(b) * limit.frame.col(1);
-    const double tilt = std::clamp(std::atan2(v.dot(up), v.dot(h)), limit.tilt_min, limit.tilt_max);
-    Eigen::VectorXd d = from_pan_tilt(limit, {b, tilt});
-    if (const double dot = d.dot(v); dot > best_dot) {
-      best_dot = dot;
-      best = std::move(d);
+    const double projected = std::atan2(v.dot(up), v.dot(h));
+    for (const double tilt : {limit.tilt_min, limit.tilt_max,
+                              std::clamp(projected, limit.tilt_min, limit.tilt_max)}) {
+      Eigen::VectorXd d = from_pan_tilt(limit, {b, tilt});
+      if (const double dot = d.dot(v); dot > best_dot) {
+        best_dot = dot;
+        best = std::move(d);
+      }
     }
   }
   return best;

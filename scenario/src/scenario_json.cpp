@@ -86,7 +86,8 @@ coverage::CameraLimits parse_limits(const json& j, const std::string& path, int 
       f::reject_unknown(*pt, pp, {"forward", "pan_deg"});
       const Eigen::VectorXd fw = unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 2);
       limit.frame.col(0) = fw;
-      limit.frame.col(1) = Eigen::Vector2d(-fw[1], fw[0]);
+      limit.frame(0, 1) = -fw[1];  // left: forward turned by +90 degrees
+      limit.frame(1, 1) = fw[0];
     } else {
       f::reject_unknown(*pt, pp, {"forward", "up", "pan_deg", "tilt_deg"});
       const Eigen::Vector3d up = unit_direction(f::required(*pt, pp, "up"), f::join(pp, "up"), 3);
@@ -254,7 +255,7 @@ Scenario parse_scenario_text(const std::string& text, const ParseOptions& option
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw ScenarioError("(document)", std::string("malformed JSON: ") + e.what());
   }
   return parse_scenario(doc, options);

@@ -115,6 +115,9 @@ int run_simulate(Args args) {
     return fail(e.what());
   } catch (const std::bad_alloc&) {
     return fail("out of memory (lower the resolution or --max-cells)");
+  } catch (const std::exception& e) {
+    // Every input error above is typed; this is the net under them, never a crash.
+    return fail(std::string("internal error: ") + e.what());
   }
 }
 

@@ -1,0 +1,41 @@
+// Seeded random scenarios (2-D and 3-D, both sensing models) and a brute-force reference
+// diagram, for property tests of the core.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "ptzcov/coverage/camera.hpp"
+#include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/site.hpp"
+
+namespace ptzcov::test {
+
+struct RandomScenario {
+  coverage::Site site;
+  coverage::Model model;
+  std::vector<coverage::Camera> cameras;
+};
+
+struct RandomOptions {
+  int dim = 2;
+  coverage::Sensing sensing = coverage::Sensing::kUnlimited;
+  int resolution = 80;  // cells per axis (3-D: per axis too)
+  int cameras = 3;
+  bool heterogeneous = true;  // per-camera R, kappa, sigma, lambda
+};
+
+// Cameras on the box's faces looking inwards, random half-angles in [8, 45] degrees,
+// a base plus 1-3 Gaussians.
+RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& options);
+
+// The diagram by definition: every cell, every camera, scalar code from quality.hpp.
+coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage::Model& model,
+                                      const std::vector<coverage::Camera>& cameras);
+
+// H alone, by definition.
+double brute_force_H(const coverage::Site& site, const coverage::Model& model,
+                     const std::vector<coverage::Camera>& cameras);
+
+}  // namespace ptzcov::test

@@ -1,0 +1,202 @@
+// ptzcov simulate as a user runs it: a real process, its stdout, stderr and exit code.
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch() {
+  const fs::path dir = fs::path(PTZCOV_TEST_OUTPUT) / "simulate_cli";
+  fs::create_directories(dir);
+  return dir;
+}
+
+Outcome run(std::vector<std::string> args) {
+  static int counter = 0;
+  const fs::path out = scratch() / ("out" + std::to_string(counter) + ".txt");
+  const fs::path err = scratch() / ("err" + std::to_string(counter++) + ".txt");
+  args.insert(args.begin(), {PTZCOV_BIN, "simulate"});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, PTZCOV_BIN, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return {};
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+}
+
+std::string scenario_path(const std::string& name) {
+  return std::string(PTZCOV_SHARED_DIR) + "/spec/scenarios/" + name;
+}
+
+json base_scenario() { return json::parse(slurp(scenario_path("fig4_four_limited_uniform.json"))); }
+
+std::string write_scenario(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(SimulateCli, PrintsOneEntryPerIterationFromZero) {
+  const Outcome r = run({scenario_path("fig4_one_unlimited_uniform.json"), "--iterations", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);
+  ASSERT_EQ(out.at("trajectory").size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(out["trajectory"][k]["iteration"], k);
+  EXPECT_EQ(out["trajectory"][0]["cameras"][0]["id"], "c1");
+  EXPECT_TRUE(r.err.empty()) << "no progress line when stderr is not a terminal";
+}
+
+TEST(SimulateCli, IsDeterministicByteForByteWhateverTheThreads) {
+  const std::string sc = scenario_path("fig4_four_unlimited_mix32.json");
+  const Outcome a = run({sc, "--iterations", "8"});
+  const Outcome b = run({sc, "--iterations", "8"});
+  const Outcome c = run({sc, "--iterations", "8", "--threads", "1"});
+  ASSERT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(a.out, c.out);
+}
+
+TEST(SimulateCli, ContinuousLawTakesEulerOptions) {
+  const Outcome r = run({scenario_path("fig4_one_limited_peak73.json"), "--law", "continuous", "--dt",
+                     "0.05", "--kv", "2", "--ka", "4", "--iterations", "10"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);
+  EXPECT_EQ(out["law"], "continuous");
+  EXPECT_GT(out["trajectory"][10]["H"].get<double>(), out["trajectory"][0]["H"].get<double>());
+}
+
+TEST(SimulateCli, RendersAPng) {
+  for (const char* name : {"fig4_four_limited_mix32.json", "fig4_one_unlimited_peak73.json"}) {
+    const std::string png = (scratch() / (std::string(name) + ".png")).string();
+    fs::remove(png);
+    const Outcome r = run({scenario_path(name), "--iterations", "30", "--render", png});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty());
+    EXPECT_EQ(img.cols, 800 + 48);
+    // The first camera's colour (BGR 40, 40, 220) marks its position and field of view.
+    int red = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) red += img.at<cv::Vec3b>(y, x) == cv::Vec3b(40, 40, 220);
+    EXPECT_GT(red, 200) << name;
+  }
+}
+
+struct BadInput {
+  std::string name;
+  std::function<void(json&)> edit;  // applied to a valid scenario
+  std::string field;                // must be named on stderr
+};
+
+class SimulateCliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(SimulateCliBadInput, OneLineNamingTheFieldExitTwoNoStdout) {
+  const auto& bad = GetParam();
+  json sc = base_scenario();
+  bad.edit(sc);
+  const Outcome r = run({write_scenario(bad.name + ".json", sc.dump()), "--iterations", "2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(bad.field), std::string::npos) << r.err;
+}
+
+const BadInput kBadInputs[] = {
+    {"missing_model", [](json& j) { j.erase("model"); }, "model: missing"},
+    {"mistyped_R", [](json& j) { j["model"]["R"] = "seven"; }, "model.R: expected a number"},
+    {"unknown_sensing", [](json& j) { j["model"]["sensing"] = "fisheye"; }, "model.sensing"},
+    {"position_3d", [](json& j) { j["cameras"][0]["position"] = {0, 0, 0}; }, "cameras[0].position: expected 2"},
+    {"mean_1d", [](json& j) { j["density"]["gaussians"] = {{{"mean", {1}}, {"sigma", 1}, {"weight", 1}}}; },
+     "density.gaussians[0].mean"},
+    {"nan_as_string", [](json& j) { j["cameras"][1]["direction"][0] = "NaN"; }, "cameras[1].direction[0]"},
+    {"zero_direction", [](json& j) { j["cameras"][2]["direction"] = {0, 0}; }, "cameras[2].direction: must not be the zero"},
+    {"half_angle_0", [](json& j) { j["cameras"][0]["half_angle_deg"] = 0; }, "cameras[0].half_angle_deg: must be in (0, 90)"},
+    {"half_angle_90", [](json& j) { j["cameras"][0]["half_angle_deg"] = 90; }, "cameras[0].half_angle_deg"},
+    {"R_zero", [](json& j) { j["model"]["R"] = 0; }, "model.R: must be > 0"},
+    {"sigma_negative", [](json& j) { j["model"]["sigma"] = -2; }, "model.sigma: must be > 0"},
+    {"kappa_negative", [](json& j) { j["model"]["kappa"] = -1; }, "model.kappa"},
+    {"lambda_negative", [](json& j) { j["model"]["lambda"] = -0.5; }, "model.lambda: must be >= 0"},
+    {"camera_sigma_zero", [](json& j) { j["cameras"][3]["sigma"] = 0; }, "cameras[3].sigma"},
+    {"resolution_zero", [](json& j) { j["environment"]["resolution"] = {0, 10}; }, "environment.resolution[0]: must be > 0"},
+    {"resolution_fraction", [](json& j) { j["environment"]["resolution"] = {10.5, 10}; }, "environment.resolution[0]: expected an integer"},
+    {"over_cell_budget", [](json& j) { j["environment"]["resolution"] = {100000, 100000}; }, "environment.resolution: grid exceeds the cell budget"},
+    {"empty_box", [](json& j) { j["environment"]["max"] = {0, 10}; }, "environment.max[0]: must exceed min"},
+    {"unknown_field", [](json& j) { j["model"]["resoltion"] = 3; }, "model.resoltion: unknown field"},
+    {"duplicate_id", [](json& j) { j["cameras"][1]["id"] = "c1"; }, "cameras[1].id: duplicate"},
+    {"epsilon_one", [](json& j) { j["model"]["epsilon"] = 1; }, "model.epsilon"},
+    {"cameras_not_array", [](json& j) { j["cameras"] = {{"id", "x"}}; }, "cameras: expected an array"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Table, SimulateCliBadInput, ::testing::ValuesIn(kBadInputs),
+                         [](const auto& param_info) { return param_info.param.name; });
+
+TEST(SimulateCli, RejectsUnreadableAndMalformedFiles) {
+  Outcome r = run({(scratch() / "does-not-exist.json").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("does-not-exist.json: cannot read"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = run({write_scenario("truncated.json", base_scenario().dump().substr(0, 40))});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("malformed JSON"), std::string::npos) << r.err;
+  r = run({write_scenario("overflow.json", R"({"environment": {"min": [0, 1e999]}})")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(SimulateCli, RejectsBadOptions) {
+  const std::string sc = scenario_path("fig4_one_limited_uniform.json");
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {sc, "--law", "fast"}, {sc, "--iterations", "-1"}, {sc, "--dt", "0"},
+           {sc, "--law", "continuous", "--dt", "0.5", "--ka", "3"}, {sc, "--bogus"}, {}}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(SimulateCli, CellBudgetFlagRaisesTheLimit) {
+  json sc = base_scenario();
+  sc["environment"]["resolution"] = {50, 40};
+  const std::string path = write_scenario("budget.json", sc.dump());
+  EXPECT_EQ(run({path, "--max-cells", "1999", "--iterations", "1"}).code, 2);
+  EXPECT_EQ(run({path, "--max-cells", "2000", "--iterations", "1"}).code, 0);
+}
+
+}  // namespace
