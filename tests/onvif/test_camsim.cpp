@@ -1,0 +1,269 @@
+// OnvifCamera against the real `ptzcov camsim` process on loopback: both auth modes, a camera
+// clock three years ahead, a move followed to completion, and every injected fault.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/onvif/onvif_camera.hpp"
+
+extern char** environ;
+
+using namespace ptzcov;
+using namespace ptzcov::onvif;
+using namespace std::chrono_literals;
+using drivers::StatusCode;
+
+namespace {
+
+constexpr double kThreeYears = 3 * 365.0 * 86400;
+constexpr const char* kPassword = "camsim-test-pw";
+
+// A port the kernel just handed out on 127.0.0.1; camsim binds it right after.
+std::uint16_t free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+    ::close(fd);
+    return 0;
+  }
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+drivers::Deadline in(std::chrono::milliseconds d) {
+  return drivers::Clock::now() + d;
+}
+
+class Camsim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // The demo scene's first camera, with a clock three years ahead and our own password.
+    std::ifstream in(std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json");
+    nlohmann::json scene = nlohmann::json::parse(in);
+    auto& cam = scene["cameras"][0];
+    cam["clock_offset_s"] = kThreeYears;
+    cam["credentials"] = {{"user", "admin"}, {"password", kPassword}};
+    camera_id_ = cam["id"].get<std::string>();
+    scene_path_ =
+        ::testing::TempDir() + "onvif-camsim-scene-" + std::to_string(::getpid()) + ".json";
+    std::ofstream(scene_path_) << scene.dump();
+
+    port_ = free_port();
+    ASSERT_NE(port_, 0);
+    int out[2];
+    ASSERT_EQ(::pipe(out), 0);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
+    posix_spawn_file_actions_addclose(&fa, out[0]);
+    const std::string port_text = std::to_string(port_);
+    std::vector<std::string> argv_s = {PTZCOV_BIN,    "camsim",  scene_path_,
+                                       "--port-base", port_text, "--only",
+                                       camera_id_,    "--bind",  "127.0.0.1"};
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int rc = posix_spawn(&pid_, PTZCOV_BIN, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(out[1]);
+    ASSERT_EQ(rc, 0) << "cannot start " << PTZCOV_BIN;
+    stdout_fd_ = out[0];
+    // Wait for "camsim: ready" (10 s at most: it renders nothing before serving).
+    std::string seen;
+    const auto deadline = drivers::Clock::now() + 10s;
+    while (seen.find("camsim: ready") == std::string::npos && drivers::Clock::now() < deadline) {
+      pollfd p{stdout_fd_, POLLIN, 0};
+      if (::poll(&p, 1, 200) <= 0) continue;
+      char buf[512];
+      const ssize_t n = ::read(stdout_fd_, buf, sizeof buf);
+      if (n <= 0) break;
+      seen.append(buf, static_cast<std::size_t>(n));
+    }
+    ASSERT_NE(seen.find("camsim: ready"), std::string::npos) << "camsim said: " << seen;
+  }
+
+  static void TearDownTestSuite() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+      pid_ = -1;
+    }
+    if (stdout_fd_ >= 0) ::close(stdout_fd_);
+    std::remove(scene_path_.c_str());
+  }
+
+  void TearDown() override { clear_faults(); }
+
+  static std::string base() { return "http://127.0.0.1:" + std::to_string(port_); }
+
+  OnvifCamera camera(AuthPreference pref = AuthPreference::kAuto, std::string pw = kPassword) {
+    OnvifConfig cfg;
+    cfg.device_url = base() + "/onvif/device_service";
+    cfg.username = "admin";
+    cfg.password = std::move(pw);
+    cfg.auth = pref;
+    cfg.poll_interval = 50ms;
+    return OnvifCamera(std::move(cfg));
+  }
+
+  static HttpResult control(const std::string& method, const std::string& body) {
+    HttpClient http;
+    HttpRequest r;
+    r.method = method;
+    r.host = "127.0.0.1";
+    r.port = port_;
+    r.target = "/camsim/fault";
+    r.body = body;
+    if (!body.empty()) r.headers.emplace_back("Content-Type", "application/json");
+    return http.send(r, in(2s));
+  }
+  static void inject(const nlohmann::json& faults) {
+    const HttpResult r = control("POST", faults.dump());
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.response.status, 200) << r.response.body;
+  }
+  static void clear_faults() { (void)control("DELETE", ""); }
+
+  static inline pid_t pid_ = -1;
+  static inline int stdout_fd_ = -1;
+  static inline std::uint16_t port_ = 0;
+  static inline std::string scene_path_;
+  static inline std::string camera_id_;
+};
+
+}  // namespace
+
+TEST_F(Camsim, WsSecurityWithTheCameraClockThreeYearsAhead) {
+  OnvifCamera cam = camera();
+  const auto s = cam.connect(in(5s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cam.auth_mode(), AuthMode::kWsse);
+  // camsim judges Created by its own clock: this passes only if we used the offset.
+  EXPECT_NEAR(cam.clock_offset_s(), kThreeYears, 5.0);
+  EXPECT_EQ(cam.device_info().manufacturer, "ptzcov");
+  EXPECT_EQ(cam.device_info().serial, "CAMSIM-0001");
+  EXPECT_DOUBLE_EQ(cam.ranges().pan.min, -1.0);
+  EXPECT_DOUBLE_EQ(cam.ranges().zoom.max, 1.0);
+  EXPECT_EQ(cam.ptz_url().host, "127.0.0.1");
+  EXPECT_EQ(cam.ptz_url().port, port_);
+}
+
+TEST_F(Camsim, HttpDigestAndASnapshot) {
+  OnvifCamera cam = camera(AuthPreference::kDigest);
+  const auto s = cam.connect(in(5s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
+  std::vector<std::uint8_t> jpeg;
+  const auto snap = cam.snapshot(jpeg, in(5s));
+  ASSERT_TRUE(snap.ok()) << snap.message;
+  EXPECT_GT(jpeg.size(), 1000u);
+}
+
+TEST_F(Camsim, WrongPasswordFailsInBothModes) {
+  for (const auto pref : {AuthPreference::kAuto, AuthPreference::kDigest}) {
+    OnvifCamera cam = camera(pref, "wrong");
+    const auto s = cam.connect(in(5s));
+    EXPECT_EQ(s.code, StatusCode::kAuthFailed) << s.message;
+    EXPECT_EQ(cam.failed_step(), "GetCapabilities");
+  }
+}
+
+TEST_F(Camsim, MoveFollowedToCompletion) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  drivers::MoveRequest m;
+  m.pan = 0.3;
+  m.tilt = -0.4;
+  m.zoom = 0.25;
+  ASSERT_TRUE(cam.absolute_move(m, in(2s)).ok());
+  drivers::PtzReading r;
+  const auto s = cam.settle(r, in(10s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_NEAR(r.pose.pan, 0.3, 1e-3);
+  EXPECT_NEAR(r.pose.tilt, -0.4, 1e-3);
+  EXPECT_NEAR(r.pose.zoom, 0.25, 1e-3);
+  EXPECT_FALSE(r.moving);
+}
+
+TEST_F(Camsim, SilentCameraTimesOut) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  inject({{"silent", true}});
+  drivers::PtzReading r;
+  const auto start = drivers::Clock::now();
+  const auto s = cam.read(r, start + 500ms);
+  EXPECT_EQ(s.code, StatusCode::kTimeout) << s.message;
+  EXPECT_LT(drivers::Clock::now() - start, 500ms + 1s);
+}
+
+TEST_F(Camsim, LatencyBeyondTheDeadlineTimesOutAndWithinItSucceeds) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  inject({{"latency_ms", 600}});
+  drivers::PtzReading r;
+  const auto start = drivers::Clock::now();
+  EXPECT_EQ(cam.read(r, start + 200ms).code, StatusCode::kTimeout);
+  EXPECT_LT(drivers::Clock::now() - start, 200ms + 1s);
+  const auto s = cam.read(r, in(3s));
+  EXPECT_TRUE(s.ok()) << s.message;
+}
+
+TEST_F(Camsim, InjectedSoapFaultIsSurfaced) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  inject({{"soap_fault",
+           {{"code", "Receiver"},
+            {"subcode", "ter:Action"},
+            {"reason", "motor jammed"},
+            {"operations", {"AbsoluteMove"}}}}});
+  drivers::MoveRequest m;
+  m.zoom = 0.5;
+  const auto s = cam.absolute_move(m, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kSoapFault) << s.message;
+  EXPECT_EQ(s.fault_subcode, "ter:Action");
+  EXPECT_NE(s.fault_code.find("Receiver"), std::string::npos);
+  EXPECT_NE(s.message.find("motor jammed"), std::string::npos);
+  EXPECT_EQ(s.http_status, 500);
+  drivers::PtzReading r;
+  EXPECT_TRUE(cam.read(r, in(2s)).ok());  // only AbsoluteMove was faulted
+}
+
+TEST_F(Camsim, StuckMovingEndsSettleInTimeout) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  inject({{"stuck_moving", true}});
+  drivers::PtzReading r;
+  const auto start = drivers::Clock::now();
+  const auto s = cam.settle(r, start + 600ms);
+  EXPECT_EQ(s.code, StatusCode::kTimeout) << s.message;
+  EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
+  EXPECT_TRUE(r.moving);
+  EXPECT_LT(drivers::Clock::now() - start, 600ms + 1s);
+}
+
+TEST_F(Camsim, BareHttpErrorIsHttpError) {
+  OnvifCamera cam = camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  inject({{"http_status", 503}});
+  drivers::PtzReading r;
+  const auto s = cam.read(r, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kHttpError) << s.message;
+  EXPECT_EQ(s.http_status, 503);
+}
