@@ -50,6 +50,58 @@ drivers::Deadline in(std::chrono::milliseconds d) {
   return drivers::Clock::now() + d;
 }
 
+struct ProcessResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `ptzcov ARGS...` to completion, capturing both streams (the outputs here are small).
+ProcessResult run_ptzcov(std::vector<std::string> args) {
+  ProcessResult r;
+  int out[2], err[2];
+  if (::pipe(out) != 0 || ::pipe(err) != 0) return r;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&fa, err[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&fa, out[0]);
+  posix_spawn_file_actions_addclose(&fa, err[0]);
+  args.insert(args.begin(), PTZCOV_BIN);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, PTZCOV_BIN, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(out[1]);
+  ::close(err[1]);
+  if (rc != 0) return r;
+  pollfd fds[2] = {{out[0], POLLIN, 0}, {err[0], POLLIN, 0}};
+  int open_fds = 2;
+  while (open_fds > 0 && ::poll(fds, 2, 15000) > 0) {
+    for (auto& f : fds) {
+      if (f.fd < 0 || !(f.revents & (POLLIN | POLLHUP))) continue;
+      char buf[4096];
+      const ssize_t n = ::read(f.fd, buf, sizeof buf);
+      const bool is_out = f.fd == out[0];
+      if (n <= 0) {
+        ::close(f.fd);
+        f.fd = -1;
+        --open_fds;
+        continue;
+      }
+      (is_out ? r.out : r.err).append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  for (auto& f : fds) {
+    if (f.fd >= 0) ::close(f.fd);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  return r;
+}
+
 class Camsim : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -266,4 +318,41 @@ TEST_F(Camsim, BareHttpErrorIsHttpError) {
   const auto s = cam.read(r, in(2s));
   EXPECT_EQ(s.code, StatusCode::kHttpError) << s.message;
   EXPECT_EQ(s.http_status, 503);
+}
+
+TEST_F(Camsim, ProbePrintsWhatTheDriverLearned) {
+  const ProcessResult r = run_ptzcov({"probe", base() + "/onvif/device_service", "--user", "admin",
+                                      "--password", kPassword, "--timeout", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["device"]["manufacturer"], "ptzcov");
+  EXPECT_EQ(j["device"]["serial"], "CAMSIM-0001");
+  EXPECT_NEAR(j["clock_offset_s"].get<double>(), kThreeYears, 5.0);
+  ASSERT_FALSE(j["profiles"].empty());
+  EXPECT_EQ(j["ptz"]["profile"], j["profiles"][0]["token"]);
+  EXPECT_EQ(j["ptz"]["pan_range"], nlohmann::json::array({-1.0, 1.0}));
+  EXPECT_EQ(j["ptz"]["zoom_range"], nlohmann::json::array({0.0, 1.0}));
+  EXPECT_TRUE(j["status"]["pan"].is_number());
+  EXPECT_TRUE(j["status"]["moving"].is_boolean());
+  EXPECT_EQ(j["snapshot_uri"].get<std::string>().rfind(base(), 0), 0u) << j["snapshot_uri"];
+}
+
+TEST_F(Camsim, ProbeFailuresNameTheStepAndExitCodes) {
+  ProcessResult r = run_ptzcov({"probe", base() + "/onvif/device_service", "--user", "admin",
+                                "--password", "wrong", "--timeout", "5"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("GetCapabilities failed (auth_failed)"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = run_ptzcov({"probe", "http://127.0.0.1:1/onvif/device_service", "--timeout", "2"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("GetSystemDateAndTime failed (unreachable)"), std::string::npos) << r.err;
+  r = run_ptzcov({"probe"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_ptzcov({"probe", "ftp://127.0.0.1/", "--timeout", "2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not supported"), std::string::npos) << r.err;
+  r = run_ptzcov({"probe", base(), "--timeout", "-1"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_ptzcov({"probe", base(), "--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
 }
