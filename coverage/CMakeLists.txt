@@ -18,7 +18,8 @@ target_include_directories(ptzcov_coverage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ptzcov_coverage PUBLIC Eigen3::Eigen Threads::Threads PRIVATE ptzcov_flags)
 # The diagram kernels are the hot loop: -O3 turns on the vectoriser's full cost model, and
-# -fno-math-errno lets sqrt vectorise (errno is never read here). -ffp-contract=off (from
+# -fno-math-errno lets sqrt vectorise (errno is never read here), -fno-trapping-math lets
+# selects vectorise (FP exception flags are never read; values do not change). -ffp-contract=off (from
 # ptzcov_flags) keeps every ISA variant bit-identical, so results never depend on the CPU.
 set_source_files_properties(src/kernel_2d.cpp src/kernel_3d.cpp PROPERTIES
-  COMPILE_OPTIONS "-O3;-fno-math-errno")
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-Wno-psabi")

@@ -27,8 +27,8 @@ void validate_direction_limit(const DirectionLimit& limit, int dim) {
             "limits.cone.half_angle: must be finite and >= 0");
   } else if (const auto* pt = std::get_if<PanTiltLimit>(&limit)) {
     require(pt->frame.rows() == dim && pt->frame.cols() == dim,
-            "limits.pan_tilt.frame: expected a " + std::to_string(dim) + "x" +
-                std::to_string(dim) + " matrix");
+            "limits.pan_tilt.frame: expected a " + std::to_string(dim) + "x" + std::to_string(dim) +
+                " matrix");
     require(pt->frame.allFinite(), "limits.pan_tilt.frame: must be finite");
     const Eigen::MatrixXd gram = pt->frame.transpose() * pt->frame;
     require((gram - Eigen::MatrixXd::Identity(dim, dim)).cwiseAbs().maxCoeff() < 1e-9,

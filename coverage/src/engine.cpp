@@ -60,7 +60,9 @@ Engine::Engine(EngineOptions options)
 
 Engine::~Engine() = default;
 
-int Engine::threads() const noexcept { return pool_->threads(); }
+int Engine::threads() const noexcept {
+  return pool_->threads();
+}
 
 Diagram Engine::diagram(const Site& site, const Model& model, std::span<const Camera> cameras,
                         const DiagramOptions& options) {

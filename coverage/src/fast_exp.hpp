@@ -7,11 +7,11 @@
 
 namespace ptzcov::coverage::detail {
 
-inline double exp_nonpositive(double x) {
+[[gnu::always_inline]] inline double exp_nonpositive(double x) {
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // fdlibm's split of ln 2: n * kLn2Hi
   constexpr double kLn2Lo = 1.90821492927058770002e-10;  // is exact for |n| < 2^11
-  constexpr double kShift = 6755399441055744.0;           // 1.5 * 2^52: rounds to an integer
+  constexpr double kShift = 6755399441055744.0;          // 1.5 * 2^52: rounds to an integer
   const bool underflow = x < -708.0;
   x = underflow ? 0.0 : x;
   const double t = x * kLog2e + kShift;
@@ -32,7 +32,8 @@ inline double exp_nonpositive(double x) {
   p = p * r + 0.5;
   p = p * r + 1.0;
   p = p * r + 1.0;
-  const std::int64_t exponent = std::bit_cast<std::int64_t>(t) - std::bit_cast<std::int64_t>(kShift);
+  const std::int64_t exponent =
+      std::bit_cast<std::int64_t>(t) - std::bit_cast<std::int64_t>(kShift);
   const double scale = std::bit_cast<double>(static_cast<std::uint64_t>(exponent + 1023) << 52);
   return underflow ? 0.0 : p * scale;
 }

@@ -8,21 +8,29 @@
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/site.hpp"
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define PTZCOV_KERNEL_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define PTZCOV_KERNEL_CLONES
+#endif
+
 namespace ptzcov::coverage::detail {
 
 // A camera's constants for one pass, precomputed once instead of per cell.
 struct KernelCamera {
   double p[3] = {0, 0, 0};
   double v[3] = {0, 0, 0};
-  double c = 1.0;           // cos(alpha)
-  double scale = 0.0;       // unlimited: cos^kappa / (1 - c); limited: (lambda + 1) / (1 - c)
+  double c = 1.0;      // cos(alpha)
+  double scale = 0.0;  // unlimited: cos^kappa / (1 - c); limited: (lambda + 1) / (1 - c)
   double R = 1.0;
   double inv_two_sigma2 = 0.0;
-  double rmax = 0.0;        // limited effective range; +inf when lambda = 0
+  double rmax = 0.0;  // limited effective range; +inf when lambda = 0
   double inv_R = 1.0;
-  double a_coef = 0.0;      // lambda / ((lambda + 1) R)
+  double a_coef = 0.0;  // lambda / ((lambda + 1) R)
   double lambda = 0.0;
-  int lambda_int = -1;      // lambda as a small integer, or -1
+  int lambda_int = -1;  // lambda as a small integer, or -1
 };
 
 KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing);

@@ -93,7 +93,8 @@ KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
     k.scale = (p.lambda + 1.0) / (1.0 - k.c);
     k.a_coef = p.lambda / ((p.lambda + 1.0) * p.R);
     k.rmax = range_limit(camera, sensing);
-    if (p.lambda == std::floor(p.lambda) && p.lambda <= 4.0) k.lambda_int = static_cast<int>(p.lambda);
+    if (p.lambda == std::floor(p.lambda) && p.lambda <= 4.0)
+      k.lambda_int = static_cast<int>(p.lambda);
   }
   return k;
 }

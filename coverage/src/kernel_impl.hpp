@@ -8,12 +8,13 @@
 
 #include "fast_exp.hpp"
 #include "kernel.hpp"
+#include "simd.hpp"
 
 namespace ptzcov::coverage::detail {
 
 // rho = (r / R)^lambda into `out`; small integer exponents (the common case) stay vectorisable.
-inline void resolution_power(const KernelCamera& k, const double* r, double* out, std::int64_t a,
-                             std::int64_t b) {
+[[gnu::always_inline]] inline void resolution_power(const KernelCamera& k, const double* r,
+                                                    double* out, std::int64_t a, std::int64_t b) {
   switch (k.lambda_int) {
     case 0:
       for (std::int64_t j = a; j < b; ++j) out[j] = 1.0;
@@ -45,9 +46,53 @@ inline void resolution_power(const KernelCamera& k, const double* r, double* out
   }
 }
 
-template <int D>
-void run_rows(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
-              CellSums* sums) {
+// Dimension and sensing model are template parameters so that the inner loops carry no
+// branches and vectorise.
+// Keeps, per cell of [a, b), the camera with the largest q among those that see it. Strictly
+// greater: ties go to the camera listed first. Visibility enters as selects, not branches.
+template <Sensing kSensing>
+[[gnu::always_inline]] inline void blend_best(const KernelCamera& k, const double* r,
+                                              const double* s, const double* f, std::int64_t cam,
+                                              std::int64_t a, std::int64_t b, double* best_q,
+                                              double* best_r, double* best_s, double* best_f,
+                                              std::int64_t* owner) {
+  constexpr bool limited = kSensing == Sensing::kLimited;
+  constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
+  std::int64_t j = a;
+  const vdouble c = broadcast(k.c), scale = broadcast(k.scale), a_coef = broadcast(k.a_coef);
+  const vdouble rmax = broadcast(k.rmax), not_seen = broadcast(kNotSeen);
+  const vint64 index = broadcast(cam);
+  for (; j + kLanes <= b; j += kLanes) {
+    const vdouble sj = load(s + j), rj = load(r + j), fj = load(f + j);
+    vdouble q = limited ? scale * (sj - c) * (c - a_coef * rj) * fj : scale * (sj - c) * fj;
+    q = sj >= c ? q : not_seen;
+    if constexpr (limited) q = rj <= rmax ? q : not_seen;
+    const vdouble old = load(best_q + j);
+    const vint64 take = q > old;
+    store(best_q + j, take ? q : old);
+    store(best_r + j, take ? rj : load(best_r + j));
+    store(best_s + j, take ? sj : load(best_s + j));
+    store(best_f + j, take ? fj : load(best_f + j));
+    store(owner + j, take ? index : load(owner + j));
+  }
+  for (; j < b; ++j) {  // the same operations, one lane
+    double q = limited ? k.scale * (s[j] - k.c) * (k.c - k.a_coef * r[j]) * f[j]
+                       : k.scale * (s[j] - k.c) * f[j];
+    q = s[j] >= k.c ? q : kNotSeen;
+    if constexpr (limited) q = r[j] <= k.rmax ? q : kNotSeen;
+    if (q > best_q[j]) {
+      best_q[j] = q;
+      best_r[j] = r[j];
+      best_s[j] = s[j];
+      best_f[j] = f[j];
+      owner[j] = cam;
+    }
+  }
+}
+
+template <int D, Sensing kSensing>
+[[gnu::always_inline]] inline void run_rows(const PassInput& in, std::int64_t row_begin,
+                                            std::int64_t row_end, CellSums* sums) {
   const Site& site = *in.site;
   const std::vector<double>& xs = site.centres(0);
   const std::vector<double>& ys = site.centres(1);
@@ -57,12 +102,13 @@ void run_rows(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
   const double x_min = site.grid().min()[0];
   const double dx = site.grid().spacing(0);
   const double* weights = site.weights().data();
-  const bool limited = in.sensing == Sensing::kLimited;
+  constexpr bool limited = kSensing == Sensing::kLimited;
+  constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
   const std::size_t m = in.cameras.size();
 
   const auto n = static_cast<std::size_t>(nx);
   std::vector<double> best_q(n), best_r(n), best_s(n), best_f(n), r(n), s(n), f(n);
-  std::vector<std::int32_t> owner(n);
+  std::vector<std::int64_t> owner(n);
   std::vector<IndexRange> ranges(m);
 
   for (std::int64_t row = row_begin; row < row_end; ++row) {
@@ -79,7 +125,7 @@ void run_rows(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
     }
     if (lo >= hi) continue;
     for (std::int64_t j = lo; j < hi; ++j) {
-      best_q[static_cast<std::size_t>(j)] = -std::numeric_limits<double>::infinity();
+      best_q[static_cast<std::size_t>(j)] = kNotSeen;
       owner[static_cast<std::size_t>(j)] = -1;
     }
 
@@ -97,11 +143,12 @@ void run_rows(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
       for (std::int64_t j = a; j < b; ++j) {
         const double d0 = xs[static_cast<std::size_t>(j)] - k.p[0];
         const double rr = std::sqrt(d0 * d0 + rho2);
-        const double inv = rr > 0.0 ? 1.0 / rr : 0.0;  // u := 0 at the camera (footnote 2)
+        // u := 0 at the camera (footnote 2); the guard keeps the division free of traps.
+        const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
         rp[j] = rr;
         sp[j] = (d0 * k.v[0] + byz) * inv;
       }
-      if (limited) {
+      if constexpr (limited) {
         resolution_power(k, rp, fp, a, b);
       } else {
         for (std::int64_t j = a; j < b; ++j) {
@@ -109,32 +156,14 @@ void run_rows(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
           fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
         }
       }
-      const auto cam_index = static_cast<std::int32_t>(i);
-      double* bq = best_q.data();
-      double* br = best_r.data();
-      double* bs = best_s.data();
-      double* bf = best_f.data();
-      std::int32_t* ow = owner.data();
-      for (std::int64_t j = a; j < b; ++j) {
-        const double sj = sp[j];
-        const double rj = rp[j];
-        const bool visible = limited ? (sj >= k.c) & (rj <= k.rmax) : sj >= k.c;
-        const double q = limited ? k.scale * (sj - k.c) * (k.c - k.a_coef * rj) * fp[j]
-                                 : k.scale * (sj - k.c) * fp[j];
-        // Strictly greater: ties go to the camera listed first.
-        const bool take = visible & (q > bq[j]);
-        bq[j] = take ? q : bq[j];
-        br[j] = take ? rj : br[j];
-        bs[j] = take ? sj : bs[j];
-        bf[j] = take ? fp[j] : bf[j];
-        ow[j] = take ? cam_index : ow[j];
-      }
+      blend_best<kSensing>(k, rp, sp, fp, static_cast<std::int64_t>(i), a, b, best_q.data(),
+                           best_r.data(), best_s.data(), best_f.data(), owner.data());
     }
 
     const std::int64_t row_offset = row * nx;
     for (std::int64_t j = lo; j < hi; ++j) {
       const auto uj = static_cast<std::size_t>(j);
-      const std::int32_t o = owner[uj];
+      const auto o = static_cast<std::int32_t>(owner[uj]);
       if (o < 0) continue;
       const KernelCamera& k = in.cameras[static_cast<std::size_t>(o)];
       CellSums& sum = sums[o];

@@ -46,7 +46,8 @@ Eigen::VectorXd clamp_to_pan_tilt(const PanTiltLimit& limit, const Eigen::Vector
   bool inside = true;
   const double pan = clamp_pan(limit, pt.pan, inside);
   if (v.size() == 2) return from_pan_tilt(limit, {pan, 0.0});
-  if (inside) return from_pan_tilt(limit, {pan, std::clamp(pt.tilt, limit.tilt_min, limit.tilt_max)});
+  if (inside)
+    return from_pan_tilt(limit, {pan, std::clamp(pt.tilt, limit.tilt_min, limit.tilt_max)});
   // Outside the pan range the nearest point lies on a boundary meridian (a great half-circle
   // through the up axis). On each, closeness is cos(tilt - t*) for the projection's angle t*,
   // which may lie beyond +-90 degrees, so the nearest tilt is t* if in range, else the end
@@ -57,8 +58,8 @@ Eigen::VectorXd clamp_to_pan_tilt(const PanTiltLimit& limit, const Eigen::Vector
   for (const double b : {limit.pan_min, limit.pan_max}) {
     const Eigen::VectorXd h = std::cos(b) * limit.frame.col(0) + std::sin(b) * limit.frame.col(1);
     const double projected = std::atan2(v.dot(up), v.dot(h));
-    for (const double tilt : {limit.tilt_min, limit.tilt_max,
-                              std::clamp(projected, limit.tilt_min, limit.tilt_max)}) {
+    for (const double tilt :
+         {limit.tilt_min, limit.tilt_max, std::clamp(projected, limit.tilt_min, limit.tilt_max)}) {
       Eigen::VectorXd d = from_pan_tilt(limit, {b, tilt});
       if (const double dot = d.dot(v); dot > best_dot) {
         best_dot = dot;
@@ -81,8 +82,8 @@ PanTilt to_pan_tilt(const PanTiltLimit& limit, const Eigen::VectorXd& direction)
 
 Eigen::VectorXd from_pan_tilt(const PanTiltLimit& limit, PanTilt angles) {
   const double ct = std::cos(angles.tilt);
-  Eigen::VectorXd v = ct * (std::cos(angles.pan) * limit.frame.col(0) +
-                            std::sin(angles.pan) * limit.frame.col(1));
+  Eigen::VectorXd v =
+      ct * (std::cos(angles.pan) * limit.frame.col(0) + std::sin(angles.pan) * limit.frame.col(1));
   if (limit.frame.cols() == 3) v += std::sin(angles.tilt) * limit.frame.col(2);
   return v;
 }

@@ -31,7 +31,8 @@ double quality(const Camera& camera, Sensing sensing, const Eigen::Ref<const Eig
   const double r = (x - camera.position).norm();
   if (sensing == Sensing::kUnlimited) {
     const double t = r - p.R;
-    return std::pow(c, p.kappa) / (1.0 - c) * (s - c) * std::exp(-t * t / (2.0 * p.sigma * p.sigma));
+    return std::pow(c, p.kappa) / (1.0 - c) * (s - c) *
+           std::exp(-t * t / (2.0 * p.sigma * p.sigma));
   }
   return (p.lambda + 1.0) / (1.0 - c) * (s - c) * (c - p.lambda * r / ((p.lambda + 1.0) * p.R)) *
          std::pow(r / p.R, p.lambda);

@@ -23,13 +23,17 @@ using coverage::Camera;
 using coverage::Site;
 
 // BGR, chosen to stay apart from each other and from the grey density shading.
-const cv::Vec3b kPalette[] = {{40, 40, 220},  {200, 100, 30}, {40, 160, 40},  {0, 140, 255},
-                              {170, 60, 160}, {160, 160, 0},  {40, 80, 140},  {200, 40, 230}};
+const cv::Vec3b kPalette[] = {{40, 40, 220},  {200, 100, 30}, {40, 160, 40}, {0, 140, 255},
+                              {170, 60, 160}, {160, 160, 0},  {40, 80, 140}, {200, 40, 230}};
 constexpr int kMargin = 24;
 constexpr int kDensityLevels = 8;
 
-cv::Vec3b colour(std::size_t camera) { return kPalette[camera % std::size(kPalette)]; }
-cv::Scalar scalar(cv::Vec3b c) { return {double(c[0]), double(c[1]), double(c[2])}; }
+cv::Vec3b colour(std::size_t camera) {
+  return kPalette[camera % std::size(kPalette)];
+}
+cv::Scalar scalar(cv::Vec3b c) {
+  return {double(c[0]), double(c[1]), double(c[2])};
+}
 
 // World (x, y) to pixel, y up.
 struct View {
@@ -65,7 +69,8 @@ Columns columns(const Site& site, const coverage::Raster& raster, std::size_t ca
     for (std::size_t col = 0; col < n; ++col) {
       const std::size_t idx = static_cast<std::size_t>(k) * n + col;
       c.density[col] += w[idx];
-      share[col * (cameras + 1) + static_cast<std::size_t>(raster.owner[idx] + 1)] += w[idx] + 1e-300;
+      share[col * (cameras + 1) + static_cast<std::size_t>(raster.owner[idx] + 1)] +=
+          w[idx] + 1e-300;
     }
   }
   for (std::size_t col = 0; col < n; ++col) {
@@ -84,8 +89,10 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
     for (int pxl = 0; pxl < view.width; ++pxl) {
       const double x = view.x0 + (pxl + 0.5) / view.scale;
       const double y = view.y0 + (view.height - py - 0.5) / view.scale;
-      const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
-      const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
+      const auto ix =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
+      const auto iy =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
       const auto col = static_cast<std::size_t>(iy * cols.nx + ix);
       // Level sets: darker with concentration, in a few discrete bands as in the paper.
       double t = span > 0.0 ? (cols.density[col] - *lo) / span : 0.0;
@@ -108,8 +115,10 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
       const auto owner_at = [&](int qx, int qy) {
         const double x = view.x0 + (qx + 0.5) / view.scale;
         const double y = view.y0 + (view.height - qy - 0.5) / view.scale;
-        const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
-        const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
+        const auto ix =
+            std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
+        const auto iy =
+            std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
         return cols.owner[static_cast<std::size_t>(iy * cols.nx + ix)];
       };
       const std::int32_t o = owner_at(pxl, py);
@@ -136,7 +145,8 @@ std::vector<cv::Point> field_of_view(const View& view, const Site& site, const C
     constexpr int kArc = 64;
     for (int i = 0; i <= kArc; ++i) {
       const double a = theta - cam.half_angle + 2.0 * cam.half_angle * i / kArc;
-      pts.push_back(view.ipx(cam.position[0] + reach * std::cos(a), cam.position[1] + reach * std::sin(a)));
+      pts.push_back(
+          view.ipx(cam.position[0] + reach * std::cos(a), cam.position[1] + reach * std::sin(a)));
     }
     return pts;
   }
@@ -168,9 +178,11 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
   const double extent_y = g.max()[1] - g.min()[1];
   const double scale = options.width_px / extent_x;
   const int height = static_cast<int>(std::lround(extent_y * scale));
-  if (height < 16 || height > 8192) throw RenderError("environment: aspect ratio too extreme to draw");
+  if (height < 16 || height > 8192)
+    throw RenderError("environment: aspect ratio too extreme to draw");
   const View view{g.min()[0], g.min()[1], scale, options.width_px, height};
-  cv::Mat img(height + 2 * kMargin + 40, options.width_px + 2 * kMargin, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat img(height + 2 * kMargin + 40, options.width_px + 2 * kMargin, CV_8UC3,
+              cv::Scalar(255, 255, 255));
 
   const coverage::Diagram diagram = engine.diagram(site, model, cameras, {.raster = true});
   shade(img, view, site, columns(site, *diagram.raster, cameras.size()));
@@ -182,8 +194,8 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
     for (auto& p : pts) p -= cv::Point(kMargin, kMargin);
     cv::polylines(inner, pts, true, scalar(colour(i)), 2, cv::LINE_AA);
   }
-  cv::rectangle(img, cv::Point(kMargin, kMargin), cv::Point(kMargin + view.width, kMargin + view.height),
-                cv::Scalar(60, 60, 60), 1);
+  cv::rectangle(img, cv::Point(kMargin, kMargin),
+                cv::Point(kMargin + view.width, kMargin + view.height), cv::Scalar(60, 60, 60), 1);
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     const cv::Point p = view.ipx(cameras[i].position[0], cameras[i].position[1]);
     cv::circle(img, p, 7, scalar(colour(i)), cv::FILLED, cv::LINE_AA);
@@ -192,7 +204,8 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
   char text[64];
   std::snprintf(text, sizeof text, "H = %.4f", diagram.H);
   const int base_y = kMargin + height + 28;
-  cv::putText(img, text, cv::Point(kMargin, base_y), cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  cv::putText(img, text, cv::Point(kMargin, base_y), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+              cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   if (!options.title.empty()) {
     cv::putText(img, options.title, cv::Point(kMargin + 170, base_y), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(70, 70, 70), 1, cv::LINE_AA);

@@ -41,7 +41,8 @@ void reject_unknown(const nlohmann::json& obj, const std::string& path,
 }
 
 double number(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_number()) throw ScenarioError(path, "expected a number, got " + std::string(j.type_name()));
+  if (!j.is_number())
+    throw ScenarioError(path, "expected a number, got " + std::string(j.type_name()));
   const double v = j.get<double>();
   if (!std::isfinite(v)) throw ScenarioError(path, "must be finite");
   return v;
@@ -59,23 +60,26 @@ std::int64_t integer(const nlohmann::json& j, const std::string& path) {
 }
 
 std::string string(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_string()) throw ScenarioError(path, "expected a string, got " + std::string(j.type_name()));
+  if (!j.is_string())
+    throw ScenarioError(path, "expected a string, got " + std::string(j.type_name()));
   return j.get<std::string>();
 }
 
 const nlohmann::json& array(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_array()) throw ScenarioError(path, "expected an array, got " + std::string(j.type_name()));
+  if (!j.is_array())
+    throw ScenarioError(path, "expected an array, got " + std::string(j.type_name()));
   return j;
 }
 
 Eigen::VectorXd vector(const nlohmann::json& j, const std::string& path, int dim) {
   array(j, path);
   if (j.size() != static_cast<std::size_t>(dim)) {
-    throw ScenarioError(path, "expected " + std::to_string(dim) + " numbers, got " +
-                                  std::to_string(j.size()));
+    throw ScenarioError(
+        path, "expected " + std::to_string(dim) + " numbers, got " + std::to_string(j.size()));
   }
   Eigen::VectorXd v(dim);
-  for (int d = 0; d < dim; ++d) v[d] = number(j[static_cast<std::size_t>(d)], index(path, static_cast<std::size_t>(d)));
+  for (int d = 0; d < dim; ++d)
+    v[d] = number(j[static_cast<std::size_t>(d)], index(path, static_cast<std::size_t>(d)));
   return v;
 }
 

@@ -4,8 +4,12 @@
 
 namespace ptzcov::scenario {
 
-double degrees(double radians) { return radians * (180.0 / std::numbers::pi); }
-double radians(double degrees) { return degrees * (std::numbers::pi / 180.0); }
+double degrees(double radians) {
+  return radians * (180.0 / std::numbers::pi);
+}
+double radians(double degrees) {
+  return degrees * (std::numbers::pi / 180.0);
+}
 
 nlohmann::json trajectory_to_json(std::span<const coverage::TrajectoryPoint> trajectory,
                                   std::span<const std::string> ids, coverage::Law law) {

@@ -84,26 +84,31 @@ coverage::CameraLimits parse_limits(const json& j, const std::string& path, int 
     limit.frame.resize(dim, dim);
     if (dim == 2) {
       f::reject_unknown(*pt, pp, {"forward", "pan_deg"});
-      const Eigen::VectorXd fw = unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 2);
+      const Eigen::VectorXd fw =
+          unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 2);
       limit.frame.col(0) = fw;
       limit.frame(0, 1) = -fw[1];  // left: forward turned by +90 degrees
       limit.frame(1, 1) = fw[0];
     } else {
       f::reject_unknown(*pt, pp, {"forward", "up", "pan_deg", "tilt_deg"});
       const Eigen::Vector3d up = unit_direction(f::required(*pt, pp, "up"), f::join(pp, "up"), 3);
-      Eigen::Vector3d fw = unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 3);
+      Eigen::Vector3d fw =
+          unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 3);
       fw -= fw.dot(up) * up;  // the mount's forward lies in its horizontal plane
-      if (fw.norm() < 1e-9) throw ScenarioError(f::join(pp, "forward"), "must not be parallel to up");
+      if (fw.norm() < 1e-9)
+        throw ScenarioError(f::join(pp, "forward"), "must not be parallel to up");
       fw.normalize();
       limit.frame.col(0) = fw;
       limit.frame.col(1) = up.cross(fw);
       limit.frame.col(2) = up;
       if (const json* t = f::optional(*pt, "tilt_deg")) {
-        std::tie(limit.tilt_min, limit.tilt_max) = degree_range(*t, f::join(pp, "tilt_deg"), -90.0, 90.0);
+        std::tie(limit.tilt_min, limit.tilt_max) =
+            degree_range(*t, f::join(pp, "tilt_deg"), -90.0, 90.0);
       }
     }
     if (const json* p = f::optional(*pt, "pan_deg")) {
-      std::tie(limit.pan_min, limit.pan_max) = degree_range(*p, f::join(pp, "pan_deg"), -720.0, 720.0);
+      std::tie(limit.pan_min, limit.pan_max) =
+          degree_range(*p, f::join(pp, "pan_deg"), -720.0, 720.0);
     }
     limits.direction = limit;
   }
@@ -123,7 +128,8 @@ coverage::Grid parse_environment(const json& j, const std::string& path, std::in
   const std::string rp = f::join(path, "resolution");
   const json& jres = f::array(f::required(j, path, "resolution"), rp);
   if (jres.size() != static_cast<std::size_t>(dim)) {
-    throw ScenarioError(rp, "expected " + std::to_string(dim) + " integers, got " + std::to_string(jres.size()));
+    throw ScenarioError(
+        rp, "expected " + std::to_string(dim) + " integers, got " + std::to_string(jres.size()));
   }
   Eigen::VectorXi res(dim);
   std::int64_t cells = 1;
@@ -139,7 +145,8 @@ coverage::Grid parse_environment(const json& j, const std::string& path, std::in
   }
   for (int d = 0; d < dim; ++d) {
     if (!(hi[d] > lo[d])) {
-      throw ScenarioError(f::index(f::join(path, "max"), static_cast<std::size_t>(d)), "must exceed min");
+      throw ScenarioError(f::index(f::join(path, "max"), static_cast<std::size_t>(d)),
+                          "must exceed min");
     }
   }
   return coverage::Grid(lo, hi, res, max_cells);
@@ -194,15 +201,18 @@ coverage::Camera parse_camera(const json& j, const std::string& path, int dim,
                               std::string& id) {
   f::object(j, path);
   if (!allow_unknown) {
-    f::reject_unknown(j, path, {"id", "position", "direction", "half_angle_deg", "R", "kappa",
-                                "sigma", "lambda", "limits"});
+    f::reject_unknown(j, path,
+                      {"id", "position", "direction", "half_angle_deg", "R", "kappa", "sigma",
+                       "lambda", "limits"});
   }
   id = f::string(f::required(j, path, "id"), f::join(path, "id"));
   if (id.empty()) throw ScenarioError(f::join(path, "id"), "must not be empty");
   coverage::Camera cam;
   cam.position = f::vector(f::required(j, path, "position"), f::join(path, "position"), dim);
-  cam.direction = unit_direction(f::required(j, path, "direction"), f::join(path, "direction"), dim);
-  cam.half_angle = half_angle(f::required(j, path, "half_angle_deg"), f::join(path, "half_angle_deg"));
+  cam.direction =
+      unit_direction(f::required(j, path, "direction"), f::join(path, "direction"), dim);
+  cam.half_angle =
+      half_angle(f::required(j, path, "half_angle_deg"), f::join(path, "half_angle_deg"));
   cam.params = defaults;
   if (f::optional(j, "R") != nullptr) cam.params.R = positive(j, path, "R");
   if (f::optional(j, "kappa") != nullptr) cam.params.kappa = positive(j, path, "kappa");
@@ -210,11 +220,13 @@ coverage::Camera parse_camera(const json& j, const std::string& path, int dim,
   if (f::optional(j, "lambda") != nullptr) cam.params.lambda = non_negative(j, path, "lambda");
   if (const json* l = f::optional(j, "limits")) {
     cam.limits = parse_limits(*l, f::join(path, "limits"), dim);
-    const Eigen::VectorXd reachable = coverage::clamp_direction(cam.limits.direction, cam.direction);
+    const Eigen::VectorXd reachable =
+        coverage::clamp_direction(cam.limits.direction, cam.direction);
     if (reachable.dot(cam.direction) < 1.0 - 1e-12) {
       throw ScenarioError(f::join(path, "direction"), "outside the camera's direction limits");
     }
-    if (cam.half_angle < cam.limits.alpha_min - 1e-12 || cam.half_angle > cam.limits.alpha_max + 1e-12) {
+    if (cam.half_angle < cam.limits.alpha_min - 1e-12 ||
+        cam.half_angle > cam.limits.alpha_max + 1e-12) {
       throw ScenarioError(f::join(path, "half_angle_deg"), "outside limits.half_angle_deg");
     }
   }
@@ -228,8 +240,8 @@ coverage::Camera parse_camera(const json& j, const std::string& path, int dim,
 
 Scenario parse_scenario(const json& doc, const ParseOptions& options) {
   f::object(doc, "");
-  coverage::Grid grid = parse_environment(f::required(doc, "", "environment"), "environment",
-                                          options.max_cells);
+  coverage::Grid grid =
+      parse_environment(f::required(doc, "", "environment"), "environment", options.max_cells);
   const int dim = grid.dim();
   coverage::SensingParams defaults;
   const coverage::Model model = parse_model(f::required(doc, "", "model"), "model", defaults);

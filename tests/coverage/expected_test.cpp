@@ -29,7 +29,8 @@ TEST(Expected, MatchesEveryIterationOfEveryExpectedFile) {
   for (const auto& entry : std::filesystem::directory_iterator(dir / "expected")) {
     const auto expected = nlohmann::json::parse(slurp(entry.path()));
     ASSERT_EQ(expected.at("law"), "discrete");
-    const auto sc = scenario::parse_scenario_text(slurp(dir / "scenarios" / expected.at("scenario").get<std::string>()));
+    const auto sc = scenario::parse_scenario_text(
+        slurp(dir / "scenarios" / expected.at("scenario").get<std::string>()));
     const auto& want = expected.at("trajectory");
     coverage::Engine engine;
     const auto got = coverage::simulate(engine, sc.site, sc.model, sc.cameras,
@@ -42,10 +43,12 @@ TEST(Expected, MatchesEveryIterationOfEveryExpectedFile) {
         const auto& cam = want[k].at("cameras")[i];
         ASSERT_EQ(cam.at("id"), sc.ids[i]);
         for (std::size_t d = 0; d < 2; ++d) {
-          EXPECT_NEAR(got[k].cameras[i].direction[static_cast<Eigen::Index>(d)], cam.at("direction")[d].get<double>(), 1e-9)
+          EXPECT_NEAR(got[k].cameras[i].direction[static_cast<Eigen::Index>(d)],
+                      cam.at("direction")[d].get<double>(), 1e-9)
               << entry.path().filename() << " iteration " << k << " camera " << i;
         }
-        EXPECT_NEAR(got[k].cameras[i].half_angle * 180 / std::numbers::pi, cam.at("half_angle_deg").get<double>(), 1e-9);
+        EXPECT_NEAR(got[k].cameras[i].half_angle * 180 / std::numbers::pi,
+                    cam.at("half_angle_deg").get<double>(), 1e-9);
       }
     }
     ++files;

@@ -29,8 +29,8 @@ TEST_P(GradientVsFiniteDifferences, DirectionAndHalfAngle) {
   const double h = 1e-6;
   int checked = 0;
   for (std::uint64_t seed = 100; seed < 106; ++seed) {
-    const auto s = test::random_scenario(seed, {.dim = dim, .sensing = sensing,
-                                                .resolution = dim == 2 ? 300 : 60, .cameras = 3});
+    const auto s = test::random_scenario(
+        seed, {.dim = dim, .sensing = sensing, .resolution = dim == 2 ? 300 : 60, .cameras = 3});
     const auto diagram = engine.diagram(s.site, s.model, s.cameras);
     const auto grads = coverage::gradients(diagram, s.cameras, sensing);
     const auto H_at = [&](std::vector<coverage::Camera> cams) {
@@ -41,8 +41,9 @@ TEST_P(GradientVsFiniteDifferences, DirectionAndHalfAngle) {
     for (std::size_t i = 0; i < s.cameras.size(); ++i) {
       if (diagram.cells[i].empty) continue;
       const auto& cam = s.cameras[i];
-      const double tol = 2e-4 * (grads[i].tangent(cam.direction).norm() + std::abs(grads[i].d_half_angle)) +
-                         1e-9 * diagram.H;
+      const double tol =
+          2e-4 * (grads[i].tangent(cam.direction).norm() + std::abs(grads[i].d_half_angle)) +
+          1e-9 * diagram.H;
       // Along a random tangent direction u: d/dt H(normalize(v + t u)) = dH/dv . u.
       Eigen::VectorXd u = Eigen::VectorXd::NullaryExpr(dim, [&] { return n01(rng); });
       u -= u.dot(cam.direction) * cam.direction;
@@ -65,10 +66,12 @@ TEST_P(GradientVsFiniteDifferences, DirectionAndHalfAngle) {
 
 INSTANTIATE_TEST_SUITE_P(AllModels, GradientVsFiniteDifferences,
                          ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited}, Case{3, Sensing::kLimited}),
+                                           Case{3, Sensing::kUnlimited},
+                                           Case{3, Sensing::kLimited}),
                          [](const auto& param_info) {
                            return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited" : "unlimited");
+                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
+                                                                                 : "unlimited");
                          });
 
 TEST(Gradient, VanishesForAnEmptyCell) {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "kernel.hpp"
-#include "ptzcov/coverage/quality.hpp"
 #include "ptzcov/coverage/engine.hpp"
+#include "ptzcov/coverage/quality.hpp"
 #include "random_scenarios.hpp"
 
 namespace ptzcov {
@@ -25,7 +25,9 @@ TEST_P(KernelVsDefinition, SameOwnersAndIntegralsAsBruteForce) {
   coverage::Engine engine;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const auto s = test::random_scenario(seed * 7919 + static_cast<std::uint64_t>(dim),
-                                         {.dim = dim, .sensing = sensing, .resolution = dim == 2 ? 90 : 28,
+                                         {.dim = dim,
+                                          .sensing = sensing,
+                                          .resolution = dim == 2 ? 90 : 28,
                                           .cameras = 2 + static_cast<int>(seed % 4)});
     const auto fast = engine.diagram(s.site, s.model, s.cameras, {.raster = true});
     const auto ref = test::brute_force_diagram(s.site, s.model, s.cameras);
@@ -54,10 +56,12 @@ TEST_P(KernelVsDefinition, SameOwnersAndIntegralsAsBruteForce) {
 
 INSTANTIATE_TEST_SUITE_P(AllModels, KernelVsDefinition,
                          ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited}, Case{3, Sensing::kLimited}),
+                                           Case{3, Sensing::kUnlimited},
+                                           Case{3, Sensing::kLimited}),
                          [](const auto& param_info) {
                            return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited" : "unlimited");
+                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
+                                                                                 : "unlimited");
                          });
 
 TEST(Kernel, ResultsDoNotDependOnThreadCount) {

@@ -37,8 +37,8 @@ TEST_P(LawProperties, DiscreteLawNeverDecreasesH) {
   const auto [dim, sensing] = GetParam();
   coverage::Engine engine;
   for (std::uint64_t seed = 200; seed < 210; ++seed) {
-    auto s = test::random_scenario(seed, {.dim = dim, .sensing = sensing,
-                                          .resolution = dim == 2 ? 120 : 36, .cameras = 4});
+    auto s = test::random_scenario(
+        seed, {.dim = dim, .sensing = sensing, .resolution = dim == 2 ? 120 : 36, .cameras = 4});
     const auto traj = coverage::simulate(engine, s.site, s.model, s.cameras, {.iterations = 25});
     for (std::size_t k = 1; k < traj.size(); ++k) {
       EXPECT_GE(traj[k].H, traj[k - 1].H - 1e-12 * std::abs(traj[k - 1].H))
@@ -58,9 +58,10 @@ TEST_P(LawProperties, ContinuousLawWithSmallStepNeverDecreasesH) {
   const auto [dim, sensing] = GetParam();
   coverage::Engine engine;
   for (std::uint64_t seed = 300; seed < 306; ++seed) {
-    auto s = test::random_scenario(seed, {.dim = dim, .sensing = sensing,
-                                          .resolution = dim == 2 ? 120 : 36, .cameras = 3});
-    coverage::SimulationOptions opt{.law = coverage::Law::kContinuous, .iterations = 20,
+    auto s = test::random_scenario(
+        seed, {.dim = dim, .sensing = sensing, .resolution = dim == 2 ? 120 : 36, .cameras = 3});
+    coverage::SimulationOptions opt{.law = coverage::Law::kContinuous,
+                                    .iterations = 20,
                                     .continuous = {.dt = 0.02, .k_v = 1.0, .k_alpha = 1.0}};
     const auto traj = coverage::simulate(engine, s.site, s.model, s.cameras, opt);
     for (std::size_t k = 1; k < traj.size(); ++k) {
@@ -78,8 +79,8 @@ TEST_P(LawProperties, ConvergedCamerasSatisfyOptimalityConditions) {
   const auto [dim, sensing] = GetParam();
   coverage::Engine engine;
   for (std::uint64_t seed = 400; seed < 404; ++seed) {
-    auto s = test::random_scenario(seed, {.dim = dim, .sensing = sensing,
-                                          .resolution = dim == 2 ? 100 : 30, .cameras = 3});
+    auto s = test::random_scenario(
+        seed, {.dim = dim, .sensing = sensing, .resolution = dim == 2 ? 100 : 30, .cameras = 3});
     const auto traj = coverage::simulate(engine, s.site, s.model, s.cameras, {.iterations = 400});
     const auto& cams = traj.back().cameras;
     const auto d = engine.diagram(s.site, s.model, cams);
@@ -95,10 +96,12 @@ TEST_P(LawProperties, ConvergedCamerasSatisfyOptimalityConditions) {
 
 INSTANTIATE_TEST_SUITE_P(AllModels, LawProperties,
                          ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited}, Case{3, Sensing::kLimited}),
+                                           Case{3, Sensing::kUnlimited},
+                                           Case{3, Sensing::kLimited}),
                          [](const auto& param_info) {
                            return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited" : "unlimited");
+                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
+                                                                                 : "unlimited");
                          });
 
 // Fig. 4 (bottom)(b, d): four corner cameras on a uniform density each settle on the region
@@ -107,7 +110,8 @@ TEST(Fig4, FourCornerCamerasCoverTheNextCorner) {
   for (const char* name : {"fig4_four_unlimited_uniform.json", "fig4_four_limited_uniform.json"}) {
     auto sc = load(name);
     coverage::Engine engine;
-    const auto traj = coverage::simulate(engine, sc.site, sc.model, sc.cameras, {.iterations = 100});
+    const auto traj =
+        coverage::simulate(engine, sc.site, sc.model, sc.cameras, {.iterations = 100});
     const auto d = engine.diagram(sc.site, sc.model, traj.back().cameras, {.raster = true});
     std::vector<Eigen::Vector2d> centroid(4, Eigen::Vector2d::Zero());
     std::vector<double> weight(4, 0.0);
@@ -121,7 +125,8 @@ TEST(Fig4, FourCornerCamerasCoverTheNextCorner) {
       centroid[i] /= weight[i];
       std::size_t nearest = 0;
       for (std::size_t c = 1; c < 4; ++c) {
-        if ((sc.cameras[c].position - centroid[i]).norm() < (sc.cameras[nearest].position - centroid[i]).norm()) {
+        if ((sc.cameras[c].position - centroid[i]).norm() <
+            (sc.cameras[nearest].position - centroid[i]).norm()) {
           nearest = c;
         }
       }

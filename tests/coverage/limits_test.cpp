@@ -107,7 +107,8 @@ TEST(Limits, DiscreteLawStaysMonotoneAndWithinLimits) {
         const auto& c = traj[k].cameras[i];
         EXPECT_GE(c.half_angle, 12 * kDeg - 1e-12);
         EXPECT_LE(c.half_angle, 30 * kDeg + 1e-12);
-        EXPECT_LE(std::acos(std::min(1.0, c.direction.dot(s.cameras[i].direction))), 10 * kDeg + 1e-9);
+        EXPECT_LE(std::acos(std::min(1.0, c.direction.dot(s.cameras[i].direction))),
+                  10 * kDeg + 1e-9);
       }
     }
   }

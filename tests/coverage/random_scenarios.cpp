@@ -25,7 +25,8 @@ RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& o) {
   const int n_gauss = 1 + static_cast<int>(u01(rng) * 3.0);
   for (int g = 0; g < n_gauss; ++g) {
     coverage::Gaussian gs;
-    gs.mean = lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(d, [&] { return u01(rng); }));
+    gs.mean =
+        lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(d, [&] { return u01(rng); }));
     gs.sigma = 0.5 + 2.0 * u01(rng);
     gs.weight = 10.0 * u01(rng);
     density.gaussians.push_back(gs);
@@ -34,11 +35,12 @@ RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& o) {
   for (int i = 0; i < o.cameras; ++i) {
     Camera c;
     // On a random face, looking at a random interior point.
-    c.position = lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(d, [&] { return u01(rng); }));
+    c.position =
+        lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(d, [&] { return u01(rng); }));
     const int axis = static_cast<int>(u01(rng) * d) % d;
     c.position[axis] = u01(rng) < 0.5 ? lo[axis] : hi[axis];
-    const Eigen::VectorXd target =
-        lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(d, [&] { return 0.2 + 0.6 * u01(rng); }));
+    const Eigen::VectorXd target = lo + (hi - lo).cwiseProduct(Eigen::VectorXd::NullaryExpr(
+                                            d, [&] { return 0.2 + 0.6 * u01(rng); }));
     c.direction = (target - c.position).normalized();
     c.half_angle = (8.0 + 37.0 * u01(rng)) * std::numbers::pi / 180.0;
     if (o.heterogeneous) {
@@ -61,8 +63,9 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
   std::vector<Eigen::VectorXd> vec(m, Eigen::VectorXd::Zero(d));
   std::vector<std::int64_t> count(m, 0);
   coverage::Diagram out;
-  out.raster = coverage::Raster{std::vector<std::int32_t>(static_cast<std::size_t>(grid.cell_count()), -1),
-                                std::vector<double>(static_cast<std::size_t>(grid.cell_count()), 0.0)};
+  out.raster =
+      coverage::Raster{std::vector<std::int32_t>(static_cast<std::size_t>(grid.cell_count()), -1),
+                       std::vector<double>(static_cast<std::size_t>(grid.cell_count()), 0.0)};
   for (std::int64_t j = 0; j < grid.cell_count(); ++j) {
     const Eigen::VectorXd x = grid.centre(j);
     int best = -1;
@@ -81,7 +84,8 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
     const Eigen::VectorXd u = diff / r;
     const double s = u.dot(c.direction);
     if (model.sensing == Sensing::kUnlimited) {
-      const double g = std::exp(-(r - c.params.R) * (r - c.params.R) / (2 * c.params.sigma * c.params.sigma));
+      const double g =
+          std::exp(-(r - c.params.R) * (r - c.params.R) / (2 * c.params.sigma * c.params.sigma));
       mass[b] += w * g;
       vec[b] += w * g * u;
     } else {
@@ -107,8 +111,9 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
       cell.aperture = model.epsilon;
     } else {
       cell.perspective = vec[i] / mass[i];
-      cell.aperture = model.sensing == Sensing::kUnlimited ? 1 - cell.perspective.dot(cameras[i].direction)
-                                                           : aperture[i] / mass[i];
+      cell.aperture = model.sensing == Sensing::kUnlimited
+                          ? 1 - cell.perspective.dot(cameras[i].direction)
+                          : aperture[i] / mass[i];
     }
     cell.centroidal_half_angle =
         model.sensing == Sensing::kUnlimited

@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -64,7 +64,9 @@ std::string scenario_path(const std::string& name) {
   return std::string(PTZCOV_SHARED_DIR) + "/spec/scenarios/" + name;
 }
 
-json base_scenario() { return json::parse(slurp(scenario_path("fig4_four_limited_uniform.json"))); }
+json base_scenario() {
+  return json::parse(slurp(scenario_path("fig4_four_limited_uniform.json")));
+}
 
 std::string write_scenario(const std::string& name, const std::string& text) {
   const fs::path p = scratch() / name;
@@ -93,8 +95,8 @@ TEST(SimulateCli, IsDeterministicByteForByteWhateverTheThreads) {
 }
 
 TEST(SimulateCli, ContinuousLawTakesEulerOptions) {
-  const Outcome r = run({scenario_path("fig4_one_limited_peak73.json"), "--law", "continuous", "--dt",
-                     "0.05", "--kv", "2", "--ka", "4", "--iterations", "10"});
+  const Outcome r = run({scenario_path("fig4_one_limited_peak73.json"), "--law", "continuous",
+                         "--dt", "0.05", "--kv", "2", "--ka", "4", "--iterations", "10"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json out = json::parse(r.out);
   EXPECT_EQ(out["law"], "continuous");
@@ -141,26 +143,61 @@ const BadInput kBadInputs[] = {
     {"missing_model", [](json& j) { j.erase("model"); }, "model: missing"},
     {"mistyped_R", [](json& j) { j["model"]["R"] = "seven"; }, "model.R: expected a number"},
     {"unknown_sensing", [](json& j) { j["model"]["sensing"] = "fisheye"; }, "model.sensing"},
-    {"position_3d", [](json& j) { j["cameras"][0]["position"] = {0, 0, 0}; }, "cameras[0].position: expected 2"},
-    {"mean_1d", [](json& j) { j["density"]["gaussians"] = {{{"mean", {1}}, {"sigma", 1}, {"weight", 1}}}; },
+    {"position_3d",
+     [](json& j) {
+       j["cameras"][0]["position"] = {0, 0, 0};
+     },
+     "cameras[0].position: expected 2"},
+    {"mean_1d",
+     [](json& j) {
+       j["density"]["gaussians"] = {{{"mean", {1}}, {"sigma", 1}, {"weight", 1}}};
+     },
      "density.gaussians[0].mean"},
-    {"nan_as_string", [](json& j) { j["cameras"][1]["direction"][0] = "NaN"; }, "cameras[1].direction[0]"},
-    {"zero_direction", [](json& j) { j["cameras"][2]["direction"] = {0, 0}; }, "cameras[2].direction: must not be the zero"},
-    {"half_angle_0", [](json& j) { j["cameras"][0]["half_angle_deg"] = 0; }, "cameras[0].half_angle_deg: must be in (0, 90)"},
-    {"half_angle_90", [](json& j) { j["cameras"][0]["half_angle_deg"] = 90; }, "cameras[0].half_angle_deg"},
+    {"nan_as_string", [](json& j) { j["cameras"][1]["direction"][0] = "NaN"; },
+     "cameras[1].direction[0]"},
+    {"zero_direction",
+     [](json& j) {
+       j["cameras"][2]["direction"] = {0, 0};
+     },
+     "cameras[2].direction: must not be the zero"},
+    {"half_angle_0", [](json& j) { j["cameras"][0]["half_angle_deg"] = 0; },
+     "cameras[0].half_angle_deg: must be in (0, 90)"},
+    {"half_angle_90", [](json& j) { j["cameras"][0]["half_angle_deg"] = 90; },
+     "cameras[0].half_angle_deg"},
     {"R_zero", [](json& j) { j["model"]["R"] = 0; }, "model.R: must be > 0"},
     {"sigma_negative", [](json& j) { j["model"]["sigma"] = -2; }, "model.sigma: must be > 0"},
     {"kappa_negative", [](json& j) { j["model"]["kappa"] = -1; }, "model.kappa"},
     {"lambda_negative", [](json& j) { j["model"]["lambda"] = -0.5; }, "model.lambda: must be >= 0"},
     {"camera_sigma_zero", [](json& j) { j["cameras"][3]["sigma"] = 0; }, "cameras[3].sigma"},
-    {"resolution_zero", [](json& j) { j["environment"]["resolution"] = {0, 10}; }, "environment.resolution[0]: must be > 0"},
-    {"resolution_fraction", [](json& j) { j["environment"]["resolution"] = {10.5, 10}; }, "environment.resolution[0]: expected an integer"},
-    {"over_cell_budget", [](json& j) { j["environment"]["resolution"] = {100000, 100000}; }, "environment.resolution: grid exceeds the cell budget"},
-    {"empty_box", [](json& j) { j["environment"]["max"] = {0, 10}; }, "environment.max[0]: must exceed min"},
-    {"unknown_field", [](json& j) { j["model"]["resoltion"] = 3; }, "model.resoltion: unknown field"},
+    {"resolution_zero",
+     [](json& j) {
+       j["environment"]["resolution"] = {0, 10};
+     },
+     "environment.resolution[0]: must be > 0"},
+    {"resolution_fraction",
+     [](json& j) {
+       j["environment"]["resolution"] = {10.5, 10};
+     },
+     "environment.resolution[0]: expected an integer"},
+    {"over_cell_budget",
+     [](json& j) {
+       j["environment"]["resolution"] = {100000, 100000};
+     },
+     "environment.resolution: grid exceeds the cell budget"},
+    {"empty_box",
+     [](json& j) {
+       j["environment"]["max"] = {0, 10};
+     },
+     "environment.max[0]: must exceed min"},
+    {"unknown_field", [](json& j) { j["model"]["resoltion"] = 3; },
+     "model.resoltion: unknown field"},
     {"duplicate_id", [](json& j) { j["cameras"][1]["id"] = "c1"; }, "cameras[1].id: duplicate"},
     {"epsilon_one", [](json& j) { j["model"]["epsilon"] = 1; }, "model.epsilon"},
-    {"cameras_not_array", [](json& j) { j["cameras"] = {{"id", "x"}}; }, "cameras: expected an array"},
+    {"cameras_not_array",
+     [](json& j) {
+       j["cameras"] = {{"id", "x"}};
+     },
+     "cameras: expected an array"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, SimulateCliBadInput, ::testing::ValuesIn(kBadInputs),
@@ -182,8 +219,12 @@ TEST(SimulateCli, RejectsUnreadableAndMalformedFiles) {
 TEST(SimulateCli, RejectsBadOptions) {
   const std::string sc = scenario_path("fig4_one_limited_uniform.json");
   for (const auto& args : std::vector<std::vector<std::string>>{
-           {sc, "--law", "fast"}, {sc, "--iterations", "-1"}, {sc, "--dt", "0"},
-           {sc, "--law", "continuous", "--dt", "0.5", "--ka", "3"}, {sc, "--bogus"}, {}}) {
+           {sc, "--law", "fast"},
+           {sc, "--iterations", "-1"},
+           {sc, "--dt", "0"},
+           {sc, "--law", "continuous", "--dt", "0.5", "--ka", "3"},
+           {sc, "--bogus"},
+           {}}) {
     const Outcome r = run(args);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_TRUE(r.out.empty());

@@ -51,10 +51,10 @@ int fail(const std::string& message) {
 
 int run_simulate(Args args) {
   try {
-    const ArgReader reader(args,
-                           {"--iterations", "--law", "--dt", "--kv", "--ka", "--render",
-                            "--max-cells", "--threads"},
-                           {"--help", "-h"});
+    const ArgReader reader(
+        args,
+        {"--iterations", "--law", "--dt", "--kv", "--ka", "--render", "--max-cells", "--threads"},
+        {"--help", "-h"});
     if (reader.has("--help") || reader.has("-h")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -62,7 +62,8 @@ int run_simulate(Args args) {
     if (reader.positional().size() != 1) throw UsageError("expected one SCENARIO.json argument");
 
     coverage::SimulationOptions options;
-    options.iterations = static_cast<int>(reader.integer("--iterations", 0, 1'000'000).value_or(20));
+    options.iterations =
+        static_cast<int>(reader.integer("--iterations", 0, 1'000'000).value_or(20));
     const std::string law = reader.value("--law").value_or("discrete");
     if (law == "discrete") {
       options.law = coverage::Law::kDiscrete;
@@ -80,7 +81,8 @@ int run_simulate(Args args) {
       throw UsageError(std::string("--") + e.what());
     }
     scenario::ParseOptions parse;
-    parse.max_cells = reader.integer("--max-cells", 1, std::int64_t{1} << 40).value_or(parse.max_cells);
+    parse.max_cells =
+        reader.integer("--max-cells", 1, std::int64_t{1} << 40).value_or(parse.max_cells);
     const int threads = static_cast<int>(reader.integer("--threads", 1, 256).value_or(0));
     const auto render_path = reader.value("--render");
 

@@ -11,7 +11,7 @@ namespace ptzcov::coverage {
 
 enum class Sensing {
   kUnlimited,  // (4a)/(12): Gaussian resolution quality about the range R
-  kLimited,    // (4b)/(17): beta-shaped resolution quality, effective range (lambda+1)/lambda R cos a
+  kLimited,  // (4b)/(17): beta-shaped resolution quality, effective range (lambda+1)/lambda R cos a
 };
 
 struct SensingParams {

@@ -21,12 +21,12 @@ void validate(const Model& model);
 
 // One camera's conic Voronoi cell V_i and the integrals over it.
 struct CellSummary {
-  double mass = 0.0;            // mu, (13a) or (18a)
-  Eigen::VectorXd perspective;  // centroidal perspective v_V, (13b) or (18b), not normalised
-  double aperture = 0.0;        // centroidal aperture delta against the camera's direction
+  double mass = 0.0;                   // mu, (13a) or (18a)
+  Eigen::VectorXd perspective;         // centroidal perspective v_V, (13b) or (18b), not normalised
+  double aperture = 0.0;               // centroidal aperture delta against the camera's direction
   double centroidal_half_angle = 0.0;  // (15) or (20)
-  double coverage = 0.0;        // the cell's share of H
-  std::int64_t cells = 0;       // grid cells owned
+  double coverage = 0.0;               // the cell's share of H
+  std::int64_t cells = 0;              // grid cells owned
   // Mass 0 (no owned cell carries weight): v_V = (1 - epsilon) v, delta = epsilon.
   bool empty = true;
 };

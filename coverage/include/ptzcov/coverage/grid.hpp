@@ -12,8 +12,8 @@ class Grid {
  public:
   // Throws std::invalid_argument when the box is empty, a size is < 1, or the dimension is not
   // 2 or 3, or the cell count exceeds max_cells.
-  Grid(const Eigen::VectorXd& min, const Eigen::VectorXd& max,
-       const Eigen::VectorXi& resolution, std::int64_t max_cells = kDefaultMaxCells);
+  Grid(const Eigen::VectorXd& min, const Eigen::VectorXd& max, const Eigen::VectorXi& resolution,
+       std::int64_t max_cells = kDefaultMaxCells);
 
   static constexpr std::int64_t kDefaultMaxCells = 50'000'000;
 
