@@ -109,7 +109,6 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
     }
   }
   // Cell boundaries in the owner's colour.
-  const cv::Mat copy = img.clone();
   for (int py = 0; py + 1 < view.height; ++py) {
     for (int pxl = 0; pxl + 1 < view.width; ++pxl) {
       const auto owner_at = [&](int qx, int qy) {
@@ -127,7 +126,6 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
       }
     }
   }
-  (void)copy;
 }
 
 // The field of view's outline: a circular sector in 2-D; in 3-D the projection, seen from above,
@@ -204,11 +202,21 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
   char text[64];
   std::snprintf(text, sizeof text, "H = %.4f", diagram.H);
   const int base_y = kMargin + height + 28;
+  int baseline = 0;
+  const cv::Size h_size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.7, 2, &baseline);
   cv::putText(img, text, cv::Point(kMargin, base_y), cv::FONT_HERSHEY_SIMPLEX, 0.7,
               cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   if (!options.title.empty()) {
-    cv::putText(img, options.title, cv::Point(kMargin + 170, base_y), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(70, 70, 70), 1, cv::LINE_AA);
+    // The title takes what room is left beside H, shrunk to fit.
+    const int room = view.width - h_size.width - 16;
+    double font = 0.5;
+    const cv::Size t_size =
+        cv::getTextSize(options.title, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
+    if (t_size.width > room && room > 0) font *= static_cast<double>(room) / t_size.width;
+    if (room > 0) {
+      cv::putText(img, options.title, cv::Point(kMargin + h_size.width + 16, base_y),
+                  cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(70, 70, 70), 1, cv::LINE_AA);
+    }
   }
   return img;
 }

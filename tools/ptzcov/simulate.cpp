@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -30,6 +31,7 @@ constexpr const char* kUsage =
     "  --law L          discrete (default) or continuous\n"
     "  --dt S --kv K --ka K   Euler step and gains of (22) (defaults 0.1, 1, 1; dt*ka <= 1)\n"
     "  --render OUT.png draw the final configuration (2-D, or 3-D seen from above)\n"
+    "  --render-width PX  picture width (default 800)\n"
     "  --max-cells N    cell budget (default 50000000)\n"
     "  --threads N      worker threads (default: one per core; results do not depend on it)\n";
 
@@ -53,7 +55,7 @@ int run_simulate(Args args) {
   try {
     const ArgReader reader(
         args,
-        {"--iterations", "--law", "--dt", "--kv", "--ka", "--render", "--max-cells", "--threads"},
+        {"--iterations", "--law", "--dt", "--kv", "--ka", "--render", "--max-cells", "--threads", "--render-width"},
         {"--help", "-h"});
     if (reader.has("--help") || reader.has("-h")) {
       std::fputs(kUsage, stdout);
@@ -85,6 +87,7 @@ int run_simulate(Args args) {
         reader.integer("--max-cells", 1, std::int64_t{1} << 40).value_or(parse.max_cells);
     const int threads = static_cast<int>(reader.integer("--threads", 1, 256).value_or(0));
     const auto render_path = reader.value("--render");
+    const int render_width = static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
 
     const scenario::Scenario sc =
         scenario::parse_scenario_text(read_file(reader.positional()[0]), parse);
@@ -100,7 +103,8 @@ int run_simulate(Args args) {
     if (render_path) {
       const auto& last = trajectory.back();
       render::render_png(*render_path, engine, sc.site, sc.model, last.cameras,
-                         {.title = reader.positional()[0]});
+                         {.width_px = render_width,
+                          .title = std::filesystem::path(reader.positional()[0]).stem().string()});
     }
     // Everything is computed before anything is printed: an error leaves stdout empty.
     const std::string out = scenario::trajectory_to_json(trajectory, sc.ids, options.law).dump(1);
