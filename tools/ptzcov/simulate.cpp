@@ -23,7 +23,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: ptzcov simulate SCENARIO.json [--iterations N] [--law discrete|continuous]\n"
     "                       [--dt S] [--kv K] [--ka K] [--render OUT.png]\n"
-    "                       [--max-cells N] [--threads N]\n"
+    "                       [--max-cells N] [--threads N] [--scene]\n"
     "\n"
     "Runs the discrete-time law (24) or the continuous-time law (22) (explicit Euler) on the\n"
     "scenario and prints {\"trajectory\": [...]} with iterations 0..N on stdout.\n"
@@ -33,7 +33,9 @@ constexpr const char* kUsage =
     "  --render OUT.png draw the final configuration (2-D, or 3-D seen from above)\n"
     "  --render-width PX  picture width (default 800)\n"
     "  --max-cells N    cell budget (default 50000000)\n"
-    "  --threads N      worker threads (default: one per core; results do not depend on it)\n";
+    "  --threads N      worker threads (default: one per core; results do not depend on it)\n"
+    "  --scene          the input is a camsim scene: its cameras' extra fields (mount, lens,\n"
+    "                   ranges, credentials) are ignored instead of rejected\n";
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -56,7 +58,7 @@ int run_simulate(Args args) {
     const ArgReader reader(
         args,
         {"--iterations", "--law", "--dt", "--kv", "--ka", "--render", "--max-cells", "--threads", "--render-width"},
-        {"--help", "-h"});
+        {"--help", "-h", "--scene"});
     if (reader.has("--help") || reader.has("-h")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -85,6 +87,7 @@ int run_simulate(Args args) {
     scenario::ParseOptions parse;
     parse.max_cells =
         reader.integer("--max-cells", 1, std::int64_t{1} << 40).value_or(parse.max_cells);
+    parse.allow_unknown_camera_fields = reader.has("--scene");
     const int threads = static_cast<int>(reader.integer("--threads", 1, 256).value_or(0));
     const auto render_path = reader.value("--render");
     const int render_width = static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
