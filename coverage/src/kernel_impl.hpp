@@ -90,6 +90,68 @@ template <Sensing kSensing>
   }
 }
 
+// Adds one row's cells owned by camera `cam` to its sums: mass, the perspective vector, the
+// limited model's aperture integral, its share of H and the cell count. Lane-wise partial sums
+// in a fixed order, so the result does not depend on the ISA.
+template <int D, Sensing kSensing>
+[[gnu::always_inline]] inline void accumulate_owned(
+    const KernelCamera& k, std::int64_t cam, IndexRange range, double y, double z,
+    const double* xs, const double* w, const double* best_q, const double* best_r,
+    const double* best_s, const double* best_f, const std::int64_t* owner, CellSums& sum) {
+  constexpr bool limited = kSensing == Sensing::kLimited;
+  const vdouble zero{}, one = broadcast(1.0), px = broadcast(k.p[0]), c = broadcast(k.c);
+  const vdouble a_coef = broadcast(k.a_coef);
+  const vdouble dy = broadcast(y - k.p[1]), dz = broadcast(D == 3 ? z - k.p[2] : 0.0);
+  const vint64 index = broadcast(cam);
+  vdouble mass{}, v0{}, v1{}, v2{}, aperture{}, coverage{};
+  vint64 cells{};
+  std::int64_t j = range.lo;
+  for (; j + kLanes <= range.hi; j += kLanes) {
+    const vint64 own = load(owner + j) == index;
+    // Lanes this camera does not own may hold any finite or infinite leftovers: every term is
+    // selected, never multiplied by a zero mask.
+    const vdouble r = load(best_r + j);
+    const vdouble inv = one / (own ? r : one);
+    const vdouble wf = own ? load(w + j) * load(best_f + j) : zero;
+    const vdouble along = limited ? (c - a_coef * r) * wf : wf;
+    mass += wf;
+    v0 += own ? (load(xs + j) - px) * inv * along : zero;
+    v1 += own ? dy * inv * along : zero;
+    if constexpr (D == 3) v2 += own ? dz * inv * along : zero;
+    if constexpr (limited) aperture += own ? (one - load(best_s + j)) * (one - a_coef * r) * wf : zero;
+    coverage += own ? load(w + j) * load(best_q + j) : zero;
+    cells -= own;  // a true lane is -1
+  }
+  double t_mass = 0, t_v0 = 0, t_v1 = 0, t_v2 = 0, t_ap = 0, t_cov = 0;
+  std::int64_t t_cells = 0;
+  for (; j < range.hi; ++j) {  // the same terms, one lane
+    if (owner[j] != cam) continue;
+    const double r = best_r[j], inv = 1.0 / r;
+    const double wf = w[j] * best_f[j];
+    const double along = limited ? (k.c - k.a_coef * r) * wf : wf;
+    t_mass += wf;
+    t_v0 += (xs[j] - k.p[0]) * inv * along;
+    t_v1 += (y - k.p[1]) * inv * along;
+    if constexpr (D == 3) t_v2 += (z - k.p[2]) * inv * along;
+    if constexpr (limited) t_ap += (1.0 - best_s[j]) * (1.0 - k.a_coef * r) * wf;
+    t_cov += w[j] * best_q[j];
+    ++t_cells;
+  }
+  const auto reduce = [](vdouble v, double tail) {
+    double total = tail;
+    for (int lane = 0; lane < kLanes; ++lane) total += v[lane];
+    return total;
+  };
+  sum.mass += reduce(mass, t_mass);
+  sum.vec[0] += reduce(v0, t_v0);
+  sum.vec[1] += reduce(v1, t_v1);
+  if constexpr (D == 3) sum.vec[2] += reduce(v2, t_v2);
+  if constexpr (limited) sum.aperture += reduce(aperture, t_ap);
+  sum.coverage += reduce(coverage, t_cov);
+  for (int lane = 0; lane < kLanes; ++lane) t_cells += cells[lane];
+  sum.cells += t_cells;
+}
+
 template <int D, Sensing kSensing>
 [[gnu::always_inline]] inline void run_rows(const PassInput& in, std::int64_t row_begin,
                                             std::int64_t row_end, CellSums* sums) {
@@ -161,29 +223,17 @@ template <int D, Sensing kSensing>
     }
 
     const std::int64_t row_offset = row * nx;
-    for (std::int64_t j = lo; j < hi; ++j) {
-      const auto uj = static_cast<std::size_t>(j);
-      const auto o = static_cast<std::int32_t>(owner[uj]);
-      if (o < 0) continue;
-      const KernelCamera& k = in.cameras[static_cast<std::size_t>(o)];
-      CellSums& sum = sums[o];
-      const double w = weights[row_offset + j];
-      const double rr = best_r[uj];
-      const double inv = 1.0 / rr;
-      const double u0 = (xs[uj] - k.p[0]) * inv;
-      const double u1 = (y - k.p[1]) * inv;
-      const double u2 = D == 3 ? (z - k.p[2]) * inv : 0.0;
-      const double wf = w * best_f[uj];
-      sum.mass += wf;
-      const double along = limited ? (k.c - k.a_coef * rr) * wf : wf;
-      sum.vec[0] += u0 * along;
-      sum.vec[1] += u1 * along;
-      if constexpr (D == 3) sum.vec[2] += u2 * along;
-      if (limited) sum.aperture += (1.0 - best_s[uj]) * (1.0 - k.a_coef * rr) * wf;
-      sum.coverage += w * best_q[uj];
-      ++sum.cells;
-      if (in.raster != nullptr) {
-        in.raster->owner[static_cast<std::size_t>(row_offset + j)] = o;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (ranges[i].lo >= ranges[i].hi) continue;  // a camera owns only cells it sees
+      accumulate_owned<D, kSensing>(in.cameras[i], static_cast<std::int64_t>(i), ranges[i], y, z,
+                                    xs.data(), weights + row_offset, best_q.data(), best_r.data(),
+                                    best_s.data(), best_f.data(), owner.data(), sums[i]);
+    }
+    if (in.raster != nullptr) {
+      for (std::int64_t j = lo; j < hi; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        if (owner[uj] < 0) continue;
+        in.raster->owner[static_cast<std::size_t>(row_offset + j)] = static_cast<std::int32_t>(owner[uj]);
         in.raster->quality[static_cast<std::size_t>(row_offset + j)] = best_q[uj];
       }
     }
