@@ -223,7 +223,7 @@ TEST_F(Camsim, HttpDigestAndASnapshot) {
   ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
   std::vector<std::uint8_t> jpeg;
-  const auto snap = cam.snapshot(jpeg, in(5s));
+  const auto snap = cam.snapshot(jpeg, in(20s));  // camsim renders it: slow under sanitizers
   ASSERT_TRUE(snap.ok()) << snap.message;
   EXPECT_GT(jpeg.size(), 1000u);
 }

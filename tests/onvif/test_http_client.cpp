@@ -54,7 +54,8 @@ TEST(HttpClient, StalledServerTimesOutWithinTheDeadline) {
 
 TEST(HttpClient, GarbageIsAProtocolError) {
   TestServer server([](const test::ServerRequest&) {
-    return ServerReply::raw(std::string("\x16\x03\x01\x00\xff garbage \0\r\n\r\n", 21));
+    static constexpr char kBytes[] = "\x16\x03\x01\x00\xff garbage \0\r\n\r\n";  // TLS-ish junk
+    return ServerReply::raw(std::string(kBytes, sizeof kBytes - 1));
   });
   HttpClient client;
   const HttpResult r = client.send(get(server), drivers::Clock::now() + 2s);

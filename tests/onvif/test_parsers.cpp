@@ -54,6 +54,14 @@ TEST(Parsers, CapabilitiesAndServicesGiveServiceAddresses) {
   EXPECT_EQ(s.device, "http://192.168.68.111/onvif/services");
   EXPECT_EQ(s.ptz, "http://192.168.68.111/onvif/services");
 
+  // An encoder labelled UTF-16 that sends UTF-8: the parser reads it anyway.
+  ServiceAddresses e;
+  ASSERT_TRUE(
+      parse_capabilities(body_of(test::agsh("GetCapabilitiesEncoder.xml")).body_first, e, error))
+      << error;
+  EXPECT_EQ(e.ptz, "http://192.168.30.65/onvif/device_service");
+  EXPECT_EQ(e.media, "http://192.168.30.65/onvif/device_service");
+
   for (int n : {3, 4}) {
     ServiceAddresses b;
     ASSERT_TRUE(parse_capabilities(body_of(test::bosch_response(n)).body_first, b, error)) << error;

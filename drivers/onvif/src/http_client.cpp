@@ -92,8 +92,8 @@ HttpResult HttpClient::send(const HttpRequest& r, drivers::Deadline deadline) no
     op->req.method_string(r.method);
     op->req.target(r.target);
     op->req.version(11);
-    const bool default_port = r.port == 80;
-    op->req.set(http::field::host, default_port ? r.host : r.host + ":" + std::to_string(r.port));
+    const std::string host = r.host.find(':') != std::string::npos ? "[" + r.host + "]" : r.host;
+    op->req.set(http::field::host, r.port == 80 ? host : host + ":" + std::to_string(r.port));
     op->req.set(http::field::user_agent, "ptzcov");
     op->req.set(http::field::connection, "close");
     for (const auto& [k, v] : r.headers) op->req.set(k, v);
