@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -40,9 +41,11 @@ fs::path scratch() {
 }
 
 Outcome run(std::vector<std::string> args) {
+  // CTest runs tests as parallel processes: names carry the pid.
   static int counter = 0;
-  const fs::path out = scratch() / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = scratch() / ("err" + std::to_string(counter++) + ".txt");
+  const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const fs::path out = scratch() / ("out-" + tag + ".txt");
+  const fs::path err = scratch() / ("err-" + tag + ".txt");
   args.insert(args.begin(), {PTZCOV_BIN, "simulate"});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
