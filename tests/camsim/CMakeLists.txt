@@ -1,6 +1,7 @@
 # camsim tests: scene validation, rendering checked by the apriltag detector, and the ONVIF
 # service over real loopback sockets.
-add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp http_client.cpp)
+add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
+                            http_client.cpp)
 target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim GTest::gtest_main)
 target_compile_definitions(camsim_tests PRIVATE
   PTZCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
