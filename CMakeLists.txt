@@ -29,6 +29,7 @@ add_subdirectory(render)
 if(PTZCOV_BUILD_DRIVERS)
   add_subdirectory(drivers)
 endif()
+add_subdirectory(daemon)
 add_subdirectory(tools/ptzcov)
 
 if(PTZCOV_BUILD_TESTS)

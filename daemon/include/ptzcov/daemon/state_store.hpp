@@ -1,0 +1,54 @@
+// StateStore: named JSON documents in ptzcovd's state directory, each written atomically with
+// the previous good copy kept, and checked on load so that a torn or corrupt file is detected.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+namespace ptzcov::daemon {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// On disk, <dir>/<name>.json is a header line "ptzcov-state 1 <bytes> <fnv1a64 hex>" followed by
+// the JSON text; <name>.json.prev is the copy it replaced. A save is: write and fsync a
+// temporary file, hard-link the current file to .prev, rename the temporary over the current
+// one, fsync the directory. At every instant the current name holds a complete document, so a
+// crash (kill -9, power loss after fsync) never loses an acknowledged save.
+class StateStore {
+ public:
+  // Creates `dir` (mode 0700) when missing. Throws StoreError when it cannot.
+  explicit StateStore(std::filesystem::path dir);
+
+  const std::filesystem::path& dir() const noexcept { return dir_; }
+
+  // Returns once the document is durable. Throws StoreError (naming the file and the reason)
+  // and leaves the previous state untouched on any failure. `name` is [a-z0-9_-]+.
+  void save(std::string_view name, const nlohmann::json& doc) const;
+
+  struct Loaded {
+    std::optional<nlohmann::json> doc;  // empty: no document (first start) or none valid
+    bool from_backup = false;           // the current file was bad; .prev was used
+    std::string problem;                // what was wrong with the current file, if anything
+  };
+  // Never throws for a missing, truncated or corrupt file: that is reported in the result.
+  Loaded load(std::string_view name) const;
+
+ private:
+  std::filesystem::path path_of(std::string_view name) const;
+  std::filesystem::path dir_;
+};
+
+// The on-disk form of a document, and its check; exposed for tests.
+std::string encode_state(const nlohmann::json& doc);
+// The document, or std::nullopt with `problem` set.
+std::optional<nlohmann::json> decode_state(const std::string& bytes, std::string& problem);
+
+}  // namespace ptzcov::daemon

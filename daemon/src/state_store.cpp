@@ -1,0 +1,192 @@
+#include "ptzcov/daemon/state_store.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace ptzcov::daemon {
+namespace {
+
+constexpr std::string_view kMagic = "ptzcov-state 1 ";
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string errno_text(const std::string& what, const std::filesystem::path& p) {
+  return p.string() + ": " + what + ": " + std::strerror(errno);
+}
+
+// A file descriptor that is always closed.
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const noexcept { return fd_; }
+  int release() noexcept { return std::exchange(fd_, -1); }
+
+ private:
+  int fd_;
+};
+
+void write_all(int fd, std::string_view data, const std::filesystem::path& p) {
+  while (!data.empty()) {
+    const ssize_t n = ::write(fd, data.data(), data.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw StoreError(errno_text("write failed", p));
+    }
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+}
+
+void fsync_dir(const std::filesystem::path& dir) {
+  Fd fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (fd.get() < 0 || ::fsync(fd.get()) != 0) throw StoreError(errno_text("fsync failed", dir));
+}
+
+}  // namespace
+
+std::string encode_state(const nlohmann::json& doc) {
+  const std::string body = doc.dump(1) + "\n";
+  char header[80];
+  std::snprintf(header, sizeof header, "%.*s%zu %016" PRIx64 "\n", static_cast<int>(kMagic.size()),
+                kMagic.data(), body.size(), fnv1a64(body));
+  return header + body;
+}
+
+std::optional<nlohmann::json> decode_state(const std::string& bytes, std::string& problem) {
+  const auto eol = bytes.find('\n');
+  if (bytes.compare(0, kMagic.size(), kMagic) != 0 || eol == std::string::npos) {
+    problem = "not a ptzcov state file (bad header)";
+    return std::nullopt;
+  }
+  std::size_t length = 0;
+  std::uint64_t hash = 0;
+  if (std::sscanf(bytes.c_str() + kMagic.size(), "%zu %" SCNx64, &length, &hash) != 2) {
+    problem = "bad header";
+    return std::nullopt;
+  }
+  const std::string_view body = std::string_view(bytes).substr(eol + 1);
+  if (body.size() != length) {
+    problem = "truncated or padded: " + std::to_string(body.size()) + " bytes, header says " +
+              std::to_string(length);
+    return std::nullopt;
+  }
+  if (fnv1a64(body) != hash) {
+    problem = "checksum mismatch (corrupt)";
+    return std::nullopt;
+  }
+  try {
+    return nlohmann::json::parse(body);
+  } catch (const nlohmann::json::exception& e) {
+    problem = std::string("invalid JSON: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+StateStore::StateStore(std::filesystem::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw StoreError(dir_.string() + ": cannot create: " + ec.message());
+  ::chmod(dir_.c_str(), 0700);  // holds camera passwords and token hashes
+  if (!std::filesystem::is_directory(dir_, ec))
+    throw StoreError(dir_.string() + ": not a directory");
+}
+
+std::filesystem::path StateStore::path_of(std::string_view name) const {
+  if (name.empty() || name.size() > 64 ||
+      name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string_view::npos) {
+    throw StoreError("state name '" + std::string(name) + "': must be [a-z0-9_-]{1,64}");
+  }
+  return dir_ / (std::string(name) + ".json");
+}
+
+void StateStore::save(std::string_view name, const nlohmann::json& doc) const {
+  const std::filesystem::path target = path_of(name);
+  const std::filesystem::path tmp = target.string() + ".tmp";
+  const std::filesystem::path prev = target.string() + ".prev";
+  const std::filesystem::path prev_tmp = prev.string() + ".tmp";
+  const std::string bytes = encode_state(doc);
+  {
+    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600));
+    if (fd.get() < 0) throw StoreError(errno_text("cannot create", tmp));
+    try {
+      write_all(fd.get(), bytes, tmp);
+      if (::fsync(fd.get()) != 0) throw StoreError(errno_text("fsync failed", tmp));
+    } catch (...) {
+      ::unlink(tmp.c_str());
+      throw;
+    }
+    if (::close(fd.release()) != 0) {
+      ::unlink(tmp.c_str());
+      throw StoreError(errno_text("close failed", tmp));
+    }
+  }
+  // Keep the current file as .prev without ever leaving the current name empty.
+  ::unlink(prev_tmp.c_str());
+  if (::link(target.c_str(), prev_tmp.c_str()) == 0) {
+    if (::rename(prev_tmp.c_str(), prev.c_str()) != 0) ::unlink(prev_tmp.c_str());
+  } else if (errno != ENOENT) {
+    ::unlink(tmp.c_str());
+    throw StoreError(errno_text("cannot keep the previous copy", target));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const std::string message = errno_text("rename failed", tmp);
+    ::unlink(tmp.c_str());
+    throw StoreError(message);
+  }
+  fsync_dir(dir_);
+}
+
+StateStore::Loaded StateStore::load(std::string_view name) const {
+  const std::filesystem::path target = path_of(name);
+  const auto read = [](const std::filesystem::path& p, std::string& out) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream s;
+    s << in.rdbuf();
+    out = s.str();
+    return !in.bad();
+  };
+  Loaded result;
+  std::string bytes;
+  if (read(target, bytes)) {
+    if (auto doc = decode_state(bytes, result.problem)) {
+      result.doc = std::move(doc);
+      return result;
+    }
+    result.problem = target.string() + ": " + result.problem;
+  } else if (std::filesystem::exists(target)) {
+    result.problem = target.string() + ": unreadable";
+  }
+  std::string prev_problem;
+  if (read(target.string() + ".prev", bytes)) {
+    if (auto doc = decode_state(bytes, prev_problem)) {
+      result.doc = std::move(doc);
+      result.from_backup = true;
+      return result;
+    }
+    if (!result.problem.empty()) result.problem += "; ";
+    result.problem += target.string() + ".prev: " + prev_problem;
+  }
+  return result;
+}
+
+}  // namespace ptzcov::daemon
