@@ -104,15 +104,17 @@ IndexRange row_candidates(const KernelCamera& cam, Sensing sensing, double y, do
   const double dy = y - cam.p[1];
   const double dz = z - cam.p[2];
   const RowCone rc{cam.v[0], dy * cam.v[1] + dz * cam.v[2], dy * dy + dz * dz, cam.c};
-  double lo, hi;
-  cone_interval(rc, lo, hi);
+  // The range bound first: it rejects most rows of a 3-D grid for the price of a comparison.
+  double range = std::numeric_limits<double>::infinity();
   if (sensing == Sensing::kLimited && std::isfinite(cam.rmax)) {
     const double h2 = cam.rmax * cam.rmax - rc.rho2;
     if (h2 < 0.0) return {};
-    const double h = std::sqrt(h2);
-    lo = std::max(lo, -h);
-    hi = std::min(hi, h);
+    range = std::sqrt(h2);
   }
+  double lo, hi;
+  cone_interval(rc, lo, hi);
+  lo = std::max(lo, -range);
+  hi = std::min(hi, range);
   if (!(lo <= hi)) return {};
   // Cell j's centre is x_min + (j + 1/2) dx; widen by a cell on each side against rounding.
   const auto to_index = [&](double e) { return (cam.p[0] + e - x_min) / dx - 0.5; };
