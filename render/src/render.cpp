@@ -85,15 +85,17 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
   const auto [lo, hi] = std::minmax_element(cols.density.begin(), cols.density.end());
   const double span = *hi - *lo;
   const double dx = site.grid().spacing(0), dy = site.grid().spacing(1);
+  // The grid column under pixel (qx, qy) of the environment's area.
+  const auto column_at = [&](int qx, int qy) {
+    const double x = (qx + 0.5) / view.scale;
+    const double y = (view.height - qy - 0.5) / view.scale;
+    const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>(x / dx), 0, cols.nx - 1);
+    const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>(y / dy), 0, cols.ny - 1);
+    return static_cast<std::size_t>(iy * cols.nx + ix);
+  };
   for (int py = 0; py < view.height; ++py) {
     for (int pxl = 0; pxl < view.width; ++pxl) {
-      const double x = view.x0 + (pxl + 0.5) / view.scale;
-      const double y = view.y0 + (view.height - py - 0.5) / view.scale;
-      const auto ix =
-          std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
-      const auto iy =
-          std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
-      const auto col = static_cast<std::size_t>(iy * cols.nx + ix);
+      const auto col = column_at(pxl, py);
       // Level sets: darker with concentration, in a few discrete bands as in the paper.
       double t = span > 0.0 ? (cols.density[col] - *lo) / span : 0.0;
       t = std::floor(std::min(t, 0.999) * kDensityLevels) / kDensityLevels;
@@ -111,15 +113,7 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
   // Cell boundaries in the owner's colour.
   for (int py = 0; py + 1 < view.height; ++py) {
     for (int pxl = 0; pxl + 1 < view.width; ++pxl) {
-      const auto owner_at = [&](int qx, int qy) {
-        const double x = view.x0 + (qx + 0.5) / view.scale;
-        const double y = view.y0 + (view.height - qy - 0.5) / view.scale;
-        const auto ix =
-            std::clamp<std::int64_t>(static_cast<std::int64_t>((x - view.x0) / dx), 0, cols.nx - 1);
-        const auto iy =
-            std::clamp<std::int64_t>(static_cast<std::int64_t>((y - view.y0) / dy), 0, cols.ny - 1);
-        return cols.owner[static_cast<std::size_t>(iy * cols.nx + ix)];
-      };
+      const auto owner_at = [&](int qx, int qy) { return cols.owner[column_at(qx, qy)]; };
       const std::int32_t o = owner_at(pxl, py);
       if (o >= 0 && (o != owner_at(pxl + 1, py) || o != owner_at(pxl, py + 1))) {
         img.at<cv::Vec3b>(kMargin + py, kMargin + pxl) = colour(static_cast<std::size_t>(o));

@@ -12,12 +12,7 @@ namespace {
 
 using coverage::Sensing;
 
-struct Case {
-  int dim;
-  Sensing sensing;
-};
-
-class GradientVsFiniteDifferences : public ::testing::TestWithParam<Case> {};
+class GradientVsFiniteDifferences : public ::testing::TestWithParam<test::ModelCase> {};
 
 // H on a grid is piecewise smooth: a cell entering a cone enters with q = 0 and an ownership
 // change happens where two qualities are equal, so H is continuous and its derivative is the
@@ -64,15 +59,8 @@ TEST_P(GradientVsFiniteDifferences, DirectionAndHalfAngle) {
   EXPECT_GE(checked, 12);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModels, GradientVsFiniteDifferences,
-                         ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited},
-                                           Case{3, Sensing::kLimited}),
-                         [](const auto& param_info) {
-                           return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
-                                                                                 : "unlimited");
-                         });
+INSTANTIATE_TEST_SUITE_P(AllModels, GradientVsFiniteDifferences, test::all_model_cases(),
+                         test::model_case_name);
 
 TEST(Gradient, VanishesForAnEmptyCell) {
   coverage::CellSummary empty;

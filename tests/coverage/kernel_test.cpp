@@ -13,12 +13,7 @@ namespace {
 
 using coverage::Sensing;
 
-struct Case {
-  int dim;
-  Sensing sensing;
-};
-
-class KernelVsDefinition : public ::testing::TestWithParam<Case> {};
+class KernelVsDefinition : public ::testing::TestWithParam<test::ModelCase> {};
 
 TEST_P(KernelVsDefinition, SameOwnersAndIntegralsAsBruteForce) {
   const auto [dim, sensing] = GetParam();
@@ -54,15 +49,8 @@ TEST_P(KernelVsDefinition, SameOwnersAndIntegralsAsBruteForce) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModels, KernelVsDefinition,
-                         ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited},
-                                           Case{3, Sensing::kLimited}),
-                         [](const auto& param_info) {
-                           return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
-                                                                                 : "unlimited");
-                         });
+INSTANTIATE_TEST_SUITE_P(AllModels, KernelVsDefinition, test::all_model_cases(),
+                         test::model_case_name);
 
 TEST(Kernel, ResultsDoNotDependOnThreadCount) {
   const auto s = test::random_scenario(42, {.dim = 3, .resolution = 30, .cameras = 5});

@@ -24,12 +24,7 @@ scenario::Scenario load(const std::string& name) {
   return scenario::parse_scenario_text(text.str());
 }
 
-struct Case {
-  int dim;
-  Sensing sensing;
-};
-
-class LawProperties : public ::testing::TestWithParam<Case> {};
+class LawProperties : public ::testing::TestWithParam<test::ModelCase> {};
 
 // Theorem 4: H never decreases along (24) (up to the rounding of a sum, 1e-12 relative), and
 // every half-angle stays in (0, pi/2).
@@ -94,15 +89,7 @@ TEST_P(LawProperties, ConvergedCamerasSatisfyOptimalityConditions) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllModels, LawProperties,
-                         ::testing::Values(Case{2, Sensing::kUnlimited}, Case{2, Sensing::kLimited},
-                                           Case{3, Sensing::kUnlimited},
-                                           Case{3, Sensing::kLimited}),
-                         [](const auto& param_info) {
-                           return std::to_string(param_info.param.dim) + "d_" +
-                                  (param_info.param.sensing == Sensing::kLimited ? "limited"
-                                                                                 : "unlimited");
-                         });
+INSTANTIATE_TEST_SUITE_P(AllModels, LawProperties, test::all_model_cases(), test::model_case_name);
 
 // Fig. 4 (bottom)(b, d): four corner cameras on a uniform density each settle on the region
 // around the adjacent corner in circular order: camera i's cell is centred nearest corner i+1.

@@ -4,7 +4,10 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
@@ -37,5 +40,22 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
 // H alone, by definition.
 double brute_force_H(const coverage::Site& site, const coverage::Model& model,
                      const std::vector<coverage::Camera>& cameras);
+
+// The four model variants property tests run on, as gtest parameters.
+struct ModelCase {
+  int dim;
+  coverage::Sensing sensing;
+};
+
+inline auto all_model_cases() {
+  using coverage::Sensing;
+  return ::testing::Values(ModelCase{2, Sensing::kUnlimited}, ModelCase{2, Sensing::kLimited},
+                           ModelCase{3, Sensing::kUnlimited}, ModelCase{3, Sensing::kLimited});
+}
+
+inline std::string model_case_name(const ::testing::TestParamInfo<ModelCase>& info) {
+  return std::to_string(info.param.dim) + "d_" +
+         (info.param.sensing == coverage::Sensing::kLimited ? "limited" : "unlimited");
+}
 
 }  // namespace ptzcov::test
