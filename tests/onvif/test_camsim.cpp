@@ -353,6 +353,12 @@ TEST_F(Camsim, ProbeFailuresNameTheStepAndExitCodes) {
   EXPECT_NE(r.err.find("not supported"), std::string::npos) << r.err;
   r = run_ptzcov({"probe", base(), "--timeout", "-1"});
   EXPECT_EQ(r.exit_code, 2);
+  r = run_ptzcov({"probe", base(), "--auth", "kerberos"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--auth"), std::string::npos) << r.err;
+  r = run_ptzcov({"probe", base() + "/onvif/device_service", "--user", "admin", "--password",
+                  kPassword, "--auth", "digest", "--timeout", "5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   r = run_ptzcov({"probe", base(), "--bogus"});
   EXPECT_EQ(r.exit_code, 2);
 }

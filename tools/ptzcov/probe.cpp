@@ -12,12 +12,14 @@ namespace ptzcov::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ptzcov probe URL [--user U --password P] [--timeout S] [--profile TOKEN] [--verbose]\n"
+    "usage: ptzcov probe URL [--user U --password P] [--auth auto|digest] [--timeout S]\n"
+    "                        [--profile TOKEN] [--verbose]\n"
     "\n"
     "Connects to the ONVIF device service at URL (e.g. "
     "http://127.0.0.1:8080/onvif/device_service)\n"
     "and prints {device, clock_offset_s, profiles, ptz, status, snapshot_uri} as JSON.\n"
     "  --user U --password P   credentials (WS-Security, or HTTP Digest when challenged)\n"
+    "  --auth digest           never send a WS-Security token, only answer Digest challenges\n"
     "  --timeout S             deadline for the whole probe in seconds (default 10)\n"
     "  --profile TOKEN         media profile to use (default: first with PTZ)\n"
     "  --verbose               log the driver's messages to stderr\n"
@@ -35,7 +37,7 @@ int run_probe(Args args) {
   onvif::OnvifConfig cfg;
   double timeout_s = 10.0;
   try {
-    ArgReader reader(args, {"--user", "--password", "--timeout", "--profile"},
+    ArgReader reader(args, {"--user", "--password", "--timeout", "--profile", "--auth"},
                      {"--help", "-h", "--verbose"});
     if (reader.has("--help") || reader.has("-h")) {
       std::fputs(kUsage, stdout);
@@ -51,6 +53,11 @@ int run_probe(Args args) {
       throw UsageError("--password: given without --user");
     }
     cfg.profile_token = reader.value("--profile").value_or("");
+    const std::string auth = reader.value("--auth").value_or("auto");
+    if (auth != "auto" && auth != "digest") {
+      throw UsageError("--auth: must be auto or digest, got '" + auth + "'");
+    }
+    cfg.auth = auth == "digest" ? onvif::AuthPreference::kDigest : onvif::AuthPreference::kAuto;
     if (const auto t = reader.number("--timeout")) {
       if (*t <= 0 || *t > 3600) throw UsageError("--timeout: must be in (0, 3600] seconds");
       timeout_s = *t;
