@@ -1,4 +1,5 @@
-# ptzcov_daemon: ptzcovd's service layer (persistence first; the loop and API follow).
-add_library(ptzcov_daemon src/state_store.cpp)
+# ptzcov_daemon: ptzcovd's service layer: configuration, persistence (the loop and API follow).
+add_library(ptzcov_daemon src/state_store.cpp src/config.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json PRIVATE ptzcov_flags)
+target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera
+                                    PRIVATE ptzcov_flags ptzcov_scenario)

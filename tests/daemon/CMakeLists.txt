@@ -1,5 +1,11 @@
 # Tests of ptzcovd's service layer.
-add_executable(daemon_tests state_store_test.cpp)
+if(NOT TARGET ptzcov_daemon)
+  return()
+endif()
+add_executable(daemon_tests state_store_test.cpp config_test.cpp)
 target_link_libraries(daemon_tests PRIVATE ptzcov_flags ptzcov_daemon GTest::gtest_main)
-target_compile_definitions(daemon_tests PRIVATE PTZCOV_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output")
+target_compile_definitions(daemon_tests PRIVATE
+  PTZCOV_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
+  PTZCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PTZCOV_BIN="$<TARGET_FILE:ptzcov>")
 gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,89 @@
+// DaemonConfig: ptzcovd's configuration (JSON, comments allowed), validated with every problem
+// reported by field.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ptzcov/coverage/camera.hpp"
+#include "ptzcov/coverage/density.hpp"
+#include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/grid.hpp"
+#include "ptzcov/drivers/calibration.hpp"
+
+namespace ptzcov::daemon {
+
+struct CameraConfig {
+  std::string id;
+  std::string driver = "onvif";
+  std::string url;  // the device service, e.g. http://127.0.0.1:8081/onvif/device_service
+  std::string user;
+  std::string password;              // never returned by the API
+  std::string profile;               // media profile token; empty: the first with PTZ
+  drivers::Calibration calibration;  // holds the position
+  coverage::SensingParams params;    // the model's unless the camera overrides R/kappa/sigma/lambda
+};
+
+struct LoopConfig {
+  double io_timeout_s = 3.0;       // deadline of every camera call
+  double settle_timeout_s = 20.0;  // longest wait for the cameras to reach their targets
+  double settle_poll_s = 0.25;     // status polling while settling
+  double tolerance_deg = 0.25;     // converged: every target within this of the measured pose
+  double rest_poll_s = 2.0;        // at rest, how often the cameras are read back
+  double retry_min_s = 1.0;        // backoff for an offline camera, doubling up to retry_max_s
+  double retry_max_s = 30.0;
+};
+
+struct ApiConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  std::int64_t max_body_bytes = 1 << 20;
+  std::int64_t max_header_bytes = 16 << 10;
+  int max_connections = 256;
+  double idle_timeout_s = 30.0;  // a connection idle (or trickling a request) this long is closed
+  std::string tls_certificate;   // PEM paths; both or neither
+  std::string tls_key;
+  std::string web_root;  // the dashboard's files; empty: the installed default
+};
+
+struct DaemonConfig {
+  coverage::Grid grid;
+  coverage::Model model;
+  coverage::SensingParams defaults;
+  coverage::Density density;
+  std::vector<CameraConfig> cameras;
+  LoopConfig loop;
+  ApiConfig api;
+};
+
+struct ConfigProblem {
+  std::string field;  // JSON path, e.g. "cameras[1].url"
+  std::string reason;
+};
+
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<ConfigProblem> problems);
+  const std::vector<ConfigProblem>& problems() const noexcept { return problems_; }
+
+ private:
+  std::vector<ConfigProblem> problems_;
+};
+
+// Throws ConfigError listing every problem found (each section and camera is checked even
+// when an earlier one failed).
+DaemonConfig parse_config(const nlohmann::json& doc,
+                          std::int64_t max_cells = coverage::Grid::kDefaultMaxCells);
+// Reads and parses a file; // and /* */ comments are allowed.
+DaemonConfig load_config_file(const std::string& path,
+                              std::int64_t max_cells = coverage::Grid::kDefaultMaxCells);
+
+// The physical limits the core clamps targets to, from a camera's calibration: pan/tilt ranges
+// about the mount's axes and the zoom table's half-angle range.
+coverage::CameraLimits limits_of(const drivers::Calibration& calibration);
+
+}  // namespace ptzcov::daemon

@@ -1,0 +1,146 @@
+// ptzcovd's configuration: the commented example and camsim's printed config parse; bad
+// configurations report every problem by field.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/coverage/limits.hpp"
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/drivers/calibration.hpp"
+
+namespace ptzcov {
+namespace {
+
+using nlohmann::json;
+
+TEST(Config, CommentedExampleParses) {
+  const auto config =
+      daemon::load_config_file(std::string(PTZCOV_SOURCE_DIR) + "/config/ptzcovd.example.json");
+  ASSERT_EQ(config.cameras.size(), 1u);
+  EXPECT_EQ(config.cameras[0].id, "cam1");
+  EXPECT_EQ(config.cameras[0].url, "http://127.0.0.1:8081/onvif/device_service");
+  EXPECT_EQ(config.api.host, "127.0.0.1");
+  EXPECT_EQ(config.api.port, 8080);
+  EXPECT_EQ(config.grid.cell_count(), 50 * 65 * 40);
+  EXPECT_DOUBLE_EQ(config.cameras[0].params.kappa, 15.0);
+}
+
+// The simulator's printed configuration is a valid daemon configuration (a real process).
+TEST(Config, CamsimPrintedConfigParses) {
+  const std::string cmd = std::string(PTZCOV_BIN) + " camsim " + PTZCOV_SOURCE_DIR +
+                          "/config/demo-scene.json --print-config";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
+  ASSERT_EQ(::pclose(pipe), 0);
+  const auto config = daemon::parse_config(json::parse(text));
+  ASSERT_EQ(config.cameras.size(), 3u);
+  for (const auto& cam : config.cameras) {
+    EXPECT_EQ(cam.user, "admin");
+    EXPECT_EQ(cam.url.rfind("http://127.0.0.1:", 0), 0u);
+  }
+}
+
+json valid() {
+  return json::parse(R"({
+    "environment": {"min": [0, 0, 0], "max": [5, 6, 4], "resolution": [10, 12, 8]},
+    "model": {"sensing": "limited", "R": 4, "kappa": 3, "sigma": 1, "lambda": 2, "epsilon": 0.01},
+    "density": {"base": 1, "gaussians": []},
+    "cameras": [
+      {"id": "a", "position": [0.2, 1, 3.8], "url": "http://127.0.0.1:9001/onvif/device_service",
+       "calibration": {"mount": {"yaw_deg": 0},
+                       "pan": {"native": [-1, 1], "angle_deg": [-170, 170]},
+                       "tilt": {"native": [-1, 1], "angle_deg": [-90, 0]},
+                       "zoom": {"table": [[0, 30], [1, 3]]}}},
+      {"id": "b", "position": [4.8, 1, 3.8], "url": "http://127.0.0.1:9002/onvif/device_service",
+       "calibration": {"mount": {"yaw_deg": 180},
+                       "pan": {"native": [0, 1], "angle_deg": [-90, 90]},
+                       "tilt": {"native": [0, 1], "angle_deg": [-90, -10]},
+                       "zoom": {"table": [[0, 25], [1, 2.5]]}}}
+    ]})");
+}
+
+TEST(Config, ValidMinimalConfigUsesDefaults) {
+  const auto config = daemon::parse_config(valid());
+  EXPECT_EQ(config.cameras.size(), 2u);
+  EXPECT_EQ(config.cameras[1].driver, "onvif");
+  EXPECT_DOUBLE_EQ(config.loop.io_timeout_s, 3.0);
+  EXPECT_EQ(config.api.port, 8080);
+}
+
+TEST(Config, EveryProblemIsListedByField) {
+  json c = valid();
+  c["model"]["R"] = -1;
+  c["cameras"][0]["url"] = "ftp://camera";
+  c["cameras"][1]["id"] = "a";
+  c["cameras"][1]["calibration"]["zoom"]["table"] = json::array({json::array({0, 30})});
+  c["loop"] = {{"io_timeout_s", 0}};
+  c["api"] = {{"listen", "localhost"}, {"colour", "blue"}};
+  c["extra"] = 1;
+  try {
+    daemon::parse_config(c);
+    FAIL() << "accepted a bad configuration";
+  } catch (const daemon::ConfigError& e) {
+    std::vector<std::string> fields;
+    for (const auto& p : e.problems()) fields.push_back(p.field);
+    for (const char* want :
+         {"model.R", "cameras[0].url", "loop.io_timeout_s", "(document).extra"}) {
+      EXPECT_NE(std::find(fields.begin(), fields.end(), want), fields.end())
+          << want << " in " << e.what();
+    }
+    // The calibration problem is named inside camera 1's calibration.
+    EXPECT_NE(std::string(e.what()).find("cameras[1].calibration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("api."), std::string::npos) << e.what();
+    EXPECT_GE(e.problems().size(), 6u) << e.what();
+  }
+}
+
+TEST(Config, DuplicateIdsAndOutsidePositionsAreRejected) {
+  json c = valid();
+  c["cameras"][1]["id"] = "a";
+  c["cameras"][0]["position"] = {-1, 1, 3.8};
+  try {
+    daemon::parse_config(c);
+    FAIL();
+  } catch (const daemon::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cameras[1].id: duplicate"), std::string::npos) << what;
+    EXPECT_NE(what.find("cameras[0].position: outside the environment"), std::string::npos) << what;
+  }
+}
+
+TEST(Config, TwoDimensionalEnvironmentIsRejected) {
+  json c = valid();
+  c["environment"] = {{"min", {0, 0}}, {"max", {1, 1}}, {"resolution", {4, 4}}};
+  EXPECT_THROW(daemon::parse_config(c), daemon::ConfigError);
+}
+
+// The core's limits from a calibration allow exactly the directions the calibration reaches.
+TEST(Config, LimitsFollowTheCalibration) {
+  const auto config = daemon::parse_config(valid());
+  const auto& cal = config.cameras[1].calibration;
+  const auto limits = daemon::limits_of(cal);
+  EXPECT_NEAR(limits.alpha_min, 2.5 * std::numbers::pi / 180, 1e-12);
+  EXPECT_NEAR(limits.alpha_max, 25 * std::numbers::pi / 180, 1e-12);
+  for (double pan = 0.0; pan <= 1.0; pan += 0.125) {
+    for (double tilt = 0.0; tilt <= 1.0; tilt += 0.125) {
+      const Eigen::Vector3d v = drivers::direction(cal, pan, tilt);
+      const Eigen::VectorXd clamped = coverage::clamp_direction(limits.direction, v);
+      EXPECT_LT((clamped - v).norm(), 1e-9) << pan << " " << tilt;
+    }
+  }
+  // Looking up (tilt above -10 degrees) is out of reach: the clamp lands on the tilt limit.
+  const Eigen::Vector3d up = cal.mount * Eigen::Vector3d(0.0, 0.0, 1.0);
+  const auto pt = coverage::to_pan_tilt(std::get<coverage::PanTiltLimit>(limits.direction),
+                                        coverage::clamp_direction(limits.direction, up));
+  EXPECT_NEAR(pt.tilt, -10 * std::numbers::pi / 180, 1e-9);
+}
+
+}  // namespace
+}  // namespace ptzcov
