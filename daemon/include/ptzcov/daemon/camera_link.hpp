@@ -1,0 +1,51 @@
+// CameraLink: one configured camera as the loop sees it: its driver, online/offline state with
+// retry backoff, the last reading and the last error. Every call is bounded by a deadline.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/drivers/ptz_camera.hpp"
+
+namespace ptzcov::daemon {
+
+using CameraFactory = std::function<std::unique_ptr<drivers::PtzCamera>(const CameraConfig&)>;
+
+// The ONVIF driver for a configured camera.
+std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config);
+
+class CameraLink {
+ public:
+  CameraLink(CameraConfig config, const CameraFactory& factory);
+
+  const CameraConfig& config() const noexcept { return config_; }
+  bool online() const noexcept { return online_; }
+  const std::string& last_error() const noexcept { return last_error_; }
+  const std::optional<drivers::PtzReading>& reading() const noexcept { return reading_; }
+
+  // Reads the pose; an offline camera whose retry time has come is reconnected first. A
+  // failure marks it offline and schedules the next retry (doubling from retry_min_s up to
+  // retry_max_s). Returns whether the camera is online with a fresh reading.
+  bool refresh(const LoopConfig& loop, drivers::Clock::time_point now);
+
+  // Sends the move and polls until the position is stable and no axis moves, or the deadline.
+  bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop);
+
+ private:
+  void fail(const drivers::Status& status, const LoopConfig& loop, drivers::Clock::time_point now);
+
+  CameraConfig config_;
+  std::unique_ptr<drivers::PtzCamera> driver_;
+  bool connected_ = false;
+  bool online_ = false;
+  std::string last_error_;
+  std::optional<drivers::PtzReading> reading_;
+  drivers::Clock::time_point retry_at_{};
+  double backoff_s_ = 0.0;
+};
+
+}  // namespace ptzcov::daemon

@@ -1,0 +1,111 @@
+#include "ptzcov/daemon/control_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+#include <numbers>
+
+#include "ptzcov/coverage/laws.hpp"
+#include "ptzcov/drivers/calibration.hpp"
+
+namespace ptzcov::daemon {
+namespace {
+
+// Runs f(i) for every i concurrently and waits for all; each f is bounded by its deadlines.
+template <class F>
+void for_each_concurrently(std::size_t n, F&& f) {
+  std::vector<std::future<void>> tasks;
+  tasks.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    tasks.push_back(std::async(std::launch::async, [&f, i] { f(i); }));
+  for (auto& t : tasks) t.get();
+}
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+}  // namespace
+
+ControlLoop::ControlLoop(DaemonConfig config, const CameraFactory& factory,
+                         coverage::EngineOptions engine)
+    : config_(std::move(config)), site_(config_.grid, config_.density), engine_(engine) {
+  links_.reserve(config_.cameras.size());
+  for (const auto& cam : config_.cameras) links_.emplace_back(cam, factory);
+}
+
+void ControlLoop::set_density(coverage::Density density) {
+  site_ = coverage::Site(config_.grid, density);
+  config_.density = std::move(density);
+}
+
+IterationReport ControlLoop::step() {
+  IterationReport report;
+  report.iteration = iteration_++;
+  const auto now = drivers::Clock::now();
+  for_each_concurrently(links_.size(),
+                        [&](std::size_t i) { links_[i].refresh(config_.loop, now); });
+
+  std::vector<std::size_t> online;
+  std::vector<coverage::Camera> cameras;
+  report.cameras.resize(links_.size());
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const CameraLink& link = links_[i];
+    CameraReport& r = report.cameras[i];
+    r.id = link.config().id;
+    r.online = link.online();
+    r.last_error = link.last_error();
+    if (!link.online() || !link.reading()) continue;
+    const auto& cal = link.config().calibration;
+    const drivers::ModelPose pose = drivers::to_model(cal, link.reading()->pose);
+    r.native = link.reading()->pose;
+    r.direction = pose.v;
+    r.half_angle = pose.alpha;
+    coverage::Camera& cam = cameras.emplace_back();
+    cam.position = cal.position;
+    cam.direction = pose.v.normalized();
+    cam.half_angle = std::clamp(pose.alpha, 1e-6, std::numbers::pi / 2 - 1e-6);
+    cam.params = link.config().params;
+    cam.limits = limits_of(cal);
+    cam.limits.alpha_min = std::min(cam.limits.alpha_min, cam.half_angle);
+    cam.limits.alpha_max = std::max(cam.limits.alpha_max, cam.half_angle);
+    online.push_back(i);
+  }
+  if (cameras.empty()) return report;
+
+  const coverage::DiscreteStep law =
+      coverage::discrete_step(engine_, site_, config_.model, cameras);
+  report.H = law.start.H;
+  const double tolerance = config_.loop.tolerance_deg * std::numbers::pi / 180.0;
+  report.converged = true;
+  std::vector<drivers::MoveRequest> moves(online.size());
+  for (std::size_t k = 0; k < online.size(); ++k) {
+    CameraReport& r = report.cameras[online[k]];
+    const auto& cal = links_[online[k]].config().calibration;
+    const coverage::Camera& next = law.next[k];
+    r.cell_mass = law.start.cells[k].mass;
+    const drivers::NativePose target =
+        drivers::to_native(cal, next.direction, next.half_angle, r.native);
+    const drivers::ModelPose reached = drivers::to_model(cal, target);
+    r.target_native = target;
+    r.target_direction = reached.v;
+    r.target_half_angle = reached.alpha;
+    if (angle_between(reached.v, r.direction) > tolerance ||
+        std::abs(reached.alpha - r.half_angle) > tolerance) {
+      report.converged = false;
+    }
+    moves[k] = {target.pan, target.tilt, target.zoom};
+  }
+  if (!report.converged) {
+    for_each_concurrently(online.size(), [&](std::size_t k) {
+      links_[online[k]].move_and_settle(moves[k], config_.loop);
+    });
+    for (std::size_t k = 0; k < online.size(); ++k) {
+      report.cameras[online[k]].online = links_[online[k]].online();
+      report.cameras[online[k]].last_error = links_[online[k]].last_error();
+    }
+  }
+  return report;
+}
+
+}  // namespace ptzcov::daemon
