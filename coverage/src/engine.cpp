@@ -55,14 +55,18 @@ void validate(const Model& model) {
   }
 }
 
+struct Engine::Workers {
+  explicit Workers(int threads) : pool(threads), scratch(static_cast<std::size_t>(threads)) {}
+  WorkerPool pool;
+  std::vector<detail::RowScratch> scratch;  // one per pool slot
+};
+
 Engine::Engine(EngineOptions options)
-    : pool_(std::make_unique<WorkerPool>(resolve_threads(options.threads))) {}
+    : workers_(std::make_unique<Workers>(resolve_threads(options.threads))) {}
 
 Engine::~Engine() = default;
 
-int Engine::threads() const noexcept {
-  return pool_->threads();
-}
+int Engine::threads() const noexcept { return workers_->pool.threads(); }
 
 Diagram Engine::diagram(const Site& site, const Model& model, std::span<const Camera> cameras,
                         const DiagramOptions& options) {
@@ -92,15 +96,16 @@ Diagram Engine::diagram(const Site& site, const Model& model, std::span<const Ca
   const std::int64_t chunks = std::min(rows, kMaxChunks);
   const std::size_t m = cameras.size();
   std::vector<detail::CellSums> partial(static_cast<std::size_t>(chunks) * m);
-  pool_->run(static_cast<std::size_t>(chunks), [&](std::size_t chunk) {
+  workers_->pool.run(static_cast<std::size_t>(chunks), [&](std::size_t chunk, int slot) {
+    detail::RowScratch& scratch = workers_->scratch[static_cast<std::size_t>(slot)];
     const auto c = static_cast<std::int64_t>(chunk);
     const std::int64_t begin = rows * c / chunks;
     const std::int64_t end = rows * (c + 1) / chunks;
     detail::CellSums* sums = partial.data() + chunk * m;
     if (dim == 2) {
-      detail::run_rows_2d(input, begin, end, sums);
+      detail::run_rows_2d(input, begin, end, sums, scratch);
     } else {
-      detail::run_rows_3d(input, begin, end, sums);
+      detail::run_rows_3d(input, begin, end, sums, scratch);
     }
   });
 

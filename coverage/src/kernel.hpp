@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
@@ -44,6 +45,20 @@ struct CellSums {
   std::int64_t cells = 0;
 };
 
+// The x-index range [lo, hi) of a row's cells that may lie in the camera's field of view: a
+// superset (padded by a cell) of the exact set, so an explicit per-cell test stays exact.
+struct IndexRange {
+  std::int64_t lo = 0;
+  std::int64_t hi = 0;
+};
+// Row buffers, kept per thread across passes so that no pass allocates or clears memory.
+struct RowScratch {
+  std::vector<double> best_q, best_r, best_s, best_f, r, s, f;
+  std::vector<std::int64_t> owner;
+  std::vector<IndexRange> ranges;
+  void reserve(std::size_t nx, std::size_t cameras);
+};
+
 struct PassInput {
   const Site* site = nullptr;
   Sensing sensing = Sensing::kUnlimited;
@@ -53,15 +68,11 @@ struct PassInput {
 
 // Rows are lines of cells along x: row index iy (2-D) or iy + ny iz (3-D).
 // `sums` has one entry per camera and is added to.
-void run_rows_2d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums);
-void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums);
+void run_rows_2d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums,
+                 RowScratch& scratch);
+void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums,
+                 RowScratch& scratch);
 
-// The x-index range [lo, hi) of a row's cells that may lie in the camera's field of view: a
-// superset (padded by a cell) of the exact set, so an explicit per-cell test stays exact.
-struct IndexRange {
-  std::int64_t lo = 0;
-  std::int64_t hi = 0;
-};
 IndexRange row_candidates(const KernelCamera& cam, Sensing sensing, double y, double z,
                           double x_min, double dx, std::int64_t nx);
 

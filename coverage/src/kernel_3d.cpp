@@ -5,12 +5,12 @@ namespace ptzcov::coverage::detail {
 // Compiled for AVX2 (x86-64-v3) and for the baseline, picked at load time by the CPU. Without
 // FMA contraction both give the same bits.
 PTZCOV_KERNEL_CLONES
-void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end,
-                 CellSums* sums) {
+void run_rows_3d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums,
+                 RowScratch& scratch) {
   if (in.sensing == Sensing::kLimited) {
-    run_rows<3, Sensing::kLimited>(in, row_begin, row_end, sums);
+    run_rows<3, Sensing::kLimited>(in, row_begin, row_end, sums, scratch);
   } else {
-    run_rows<3, Sensing::kUnlimited>(in, row_begin, row_end, sums);
+    run_rows<3, Sensing::kUnlimited>(in, row_begin, row_end, sums, scratch);
   }
 }
 

@@ -73,6 +73,16 @@ void cone_interval(const RowCone& rc, double& lo, double& hi) {
 
 }  // namespace
 
+void RowScratch::reserve(std::size_t nx, std::size_t cameras) {
+  // Growing only: contents left from earlier rows are never read before being written, except
+  // in lanes that the kernel's selects discard.
+  for (auto* v : {&best_q, &best_r, &best_s, &best_f, &r, &s, &f}) {
+    if (v->size() < nx) v->resize(nx);
+  }
+  if (owner.size() < nx) owner.resize(nx);
+  if (ranges.size() < cameras) ranges.resize(cameras);
+}
+
 KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
   KernelCamera k;
   const auto dim = camera.position.size();

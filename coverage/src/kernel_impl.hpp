@@ -71,7 +71,7 @@ template <Sensing kSensing>
     const vint64 take = q > old;
     store(best_q + j, take ? q : old);
     store(best_r + j, take ? rj : load(best_r + j));
-    store(best_s + j, take ? sj : load(best_s + j));
+    if constexpr (limited) store(best_s + j, take ? sj : load(best_s + j));  // only (18c) needs s
     store(best_f + j, take ? fj : load(best_f + j));
     store(owner + j, take ? index : load(owner + j));
   }
@@ -83,7 +83,7 @@ template <Sensing kSensing>
     if (q > best_q[j]) {
       best_q[j] = q;
       best_r[j] = r[j];
-      best_s[j] = s[j];
+      if constexpr (limited) best_s[j] = s[j];
       best_f[j] = f[j];
       owner[j] = cam;
     }
@@ -94,10 +94,12 @@ template <Sensing kSensing>
 // limited model's aperture integral, its share of H and the cell count. Lane-wise partial sums
 // in a fixed order, so the result does not depend on the ISA.
 template <int D, Sensing kSensing>
-[[gnu::always_inline]] inline void accumulate_owned(
-    const KernelCamera& k, std::int64_t cam, IndexRange range, double y, double z,
-    const double* xs, const double* w, const double* best_q, const double* best_r,
-    const double* best_s, const double* best_f, const std::int64_t* owner, CellSums& sum) {
+[[gnu::always_inline]] inline void accumulate_owned(const KernelCamera& k, std::int64_t cam,
+                                                    IndexRange range, double y, double z,
+                                                    const double* xs, const double* w,
+                                                    const double* best_q, const double* best_r,
+                                                    const double* best_s, const double* best_f,
+                                                    const std::int64_t* owner, CellSums& sum) {
   constexpr bool limited = kSensing == Sensing::kLimited;
   const vdouble zero{}, one = broadcast(1.0), px = broadcast(k.p[0]), c = broadcast(k.c);
   const vdouble a_coef = broadcast(k.a_coef);
@@ -118,7 +120,8 @@ template <int D, Sensing kSensing>
     v0 += own ? (load(xs + j) - px) * inv * along : zero;
     v1 += own ? dy * inv * along : zero;
     if constexpr (D == 3) v2 += own ? dz * inv * along : zero;
-    if constexpr (limited) aperture += own ? (one - load(best_s + j)) * (one - a_coef * r) * wf : zero;
+    if constexpr (limited)
+      aperture += own ? (one - load(best_s + j)) * (one - a_coef * r) * wf : zero;
     coverage += own ? load(w + j) * load(best_q + j) : zero;
     cells -= own;  // a true lane is -1
   }
@@ -154,7 +157,8 @@ template <int D, Sensing kSensing>
 
 template <int D, Sensing kSensing>
 [[gnu::always_inline]] inline void run_rows(const PassInput& in, std::int64_t row_begin,
-                                            std::int64_t row_end, CellSums* sums) {
+                                            std::int64_t row_end, CellSums* sums,
+                                            RowScratch& scratch) {
   const Site& site = *in.site;
   const std::vector<double>& xs = site.centres(0);
   const std::vector<double>& ys = site.centres(1);
@@ -168,10 +172,8 @@ template <int D, Sensing kSensing>
   constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
   const std::size_t m = in.cameras.size();
 
-  const auto n = static_cast<std::size_t>(nx);
-  std::vector<double> best_q(n), best_r(n), best_s(n), best_f(n), r(n), s(n), f(n);
-  std::vector<std::int64_t> owner(n);
-  std::vector<IndexRange> ranges(m);
+  scratch.reserve(static_cast<std::size_t>(nx), m);
+  auto& [best_q, best_r, best_s, best_f, r, s, f, owner, ranges] = scratch;
 
   for (std::int64_t row = row_begin; row < row_end; ++row) {
     const std::int64_t iy = row % ny;
@@ -209,15 +211,12 @@ template <int D, Sensing kSensing>
         const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
         rp[j] = rr;
         sp[j] = (d0 * k.v[0] + byz) * inv;
-      }
-      if constexpr (limited) {
-        resolution_power(k, rp, fp, a, b);
-      } else {
-        for (std::int64_t j = a; j < b; ++j) {
-          const double t = rp[j] - k.R;
+        if constexpr (!limited) {  // in the same pass: r is still in a register
+          const double t = rr - k.R;
           fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
         }
       }
+      if constexpr (limited) resolution_power(k, rp, fp, a, b);
       blend_best<kSensing>(k, rp, sp, fp, static_cast<std::int64_t>(i), a, b, best_q.data(),
                            best_r.data(), best_s.data(), best_f.data(), owner.data());
     }
@@ -233,7 +232,8 @@ template <int D, Sensing kSensing>
       for (std::int64_t j = lo; j < hi; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         if (owner[uj] < 0) continue;
-        in.raster->owner[static_cast<std::size_t>(row_offset + j)] = static_cast<std::int32_t>(owner[uj]);
+        in.raster->owner[static_cast<std::size_t>(row_offset + j)] =
+            static_cast<std::int32_t>(owner[uj]);
         in.raster->quality[static_cast<std::size_t>(row_offset + j)] = best_q[uj];
       }
     }

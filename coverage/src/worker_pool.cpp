@@ -3,7 +3,7 @@
 namespace ptzcov::coverage {
 
 WorkerPool::WorkerPool(int threads) {
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { worker_loop(); });
+  for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -15,7 +15,7 @@ WorkerPool::~WorkerPool() {
   for (auto& w : workers_) w.join();
 }
 
-void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& task) {
+void WorkerPool::run(std::size_t count, const Task& task) {
   if (count == 0) return;
   {
     std::lock_guard lock(mutex_);
@@ -27,7 +27,7 @@ void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& 
     ++generation_;
   }
   wake_.notify_all();
-  drain();
+  drain(0);
   std::unique_lock lock(mutex_);
   done_.wait(lock, [this] { return finished_ == count_; });
   task_ = nullptr;
@@ -35,7 +35,7 @@ void WorkerPool::run(std::size_t count, const std::function<void(std::size_t)>& 
 }
 
 // Claims tasks until none are left; shared by the caller and the workers.
-void WorkerPool::drain() {
+void WorkerPool::drain(int slot) {
   std::unique_lock lock(mutex_);
   while (task_ != nullptr && next_ < count_) {
     const std::size_t index = next_++;
@@ -43,7 +43,7 @@ void WorkerPool::drain() {
     lock.unlock();
     std::exception_ptr error;
     try {
-      (*task)(index);
+      (*task)(index, slot);
     } catch (...) {
       error = std::current_exception();
     }
@@ -53,7 +53,7 @@ void WorkerPool::drain() {
   }
 }
 
-void WorkerPool::worker_loop() {
+void WorkerPool::worker_loop(int slot) {
   std::size_t seen = 0;
   for (;;) {
     {
@@ -62,7 +62,7 @@ void WorkerPool::worker_loop() {
       if (stopping_) return;
       seen = generation_;
     }
-    drain();
+    drain(slot);
   }
 }
 

@@ -19,19 +19,21 @@ class WorkerPool {
 
   int threads() const noexcept { return static_cast<int>(workers_.size()) + 1; }
 
-  // Runs task(0) .. task(count - 1), each exactly once, spread over the threads; returns when
-  // all are done. The first exception thrown by a task is rethrown here.
-  void run(std::size_t count, const std::function<void(std::size_t)>& task);
+  // Runs task(i, slot) for i in 0 .. count - 1, each exactly once, spread over the threads;
+  // `slot` in [0, threads()) names the running thread, so tasks can reuse per-thread scratch.
+  // Returns when all are done; the first exception thrown by a task is rethrown here.
+  using Task = std::function<void(std::size_t, int)>;
+  void run(std::size_t count, const Task& task);
 
  private:
-  void worker_loop();
-  void drain();
+  void worker_loop(int slot);
+  void drain(int slot);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
-  const std::function<void(std::size_t)>* task_ = nullptr;
+  const Task* task_ = nullptr;
   std::size_t count_ = 0;
   std::size_t next_ = 0;
   std::size_t finished_ = 0;

@@ -9,8 +9,6 @@
 
 namespace ptzcov::coverage {
 
-class WorkerPool;
-
 struct EngineOptions {
   int threads = 0;  // 0: one per hardware thread. Results never depend on this number.
 };
@@ -31,7 +29,8 @@ class Engine {
                   const DiagramOptions& options = {});
 
  private:
-  std::unique_ptr<WorkerPool> pool_;
+  struct Workers;  // the thread pool and each thread's row buffers
+  std::unique_ptr<Workers> workers_;
 };
 
 }  // namespace ptzcov::coverage
