@@ -1,24 +1,30 @@
 #!/usr/bin/env bash
 # Benchmarks one discrete iteration (24) of the core against the numpy baseline on the same
 # cases and prints a Markdown table with the speed-up (README "Performance").
-#   scripts/bench.sh [REPEATS]     (numpy repeats per case, default 3; the best is kept)
+#   scripts/bench.sh [REPEATS]     (numpy repeats per case, default 3; the best of each side is kept)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
-export PTZCOV_BUILD_DIR=${PTZCOV_BUILD_DIR:-$root/build-release}
-PTZCOV_BUILD_TYPE=Release "$root/scripts/build.sh" -DPTZCOV_BUILD_TESTS=OFF > /dev/null
+build=${PTZCOV_BUILD_DIR:-$root/build}
+cmake -S "$root" -B "$build" -G Ninja > /dev/null
+cmake --build "$build" -j 2 --target coverage_bench > /dev/null
+PTZCOV_BUILD_DIR=$build
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$PTZCOV_BUILD_DIR/bench/coverage_bench" --benchmark_format=json --benchmark_min_time=1 \
-  --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$tmp/cpp.json"
+  --benchmark_repetitions=5 > "$tmp/cpp.json"
 /usr/bin/python3 "$root/bench/numpy_baseline.py" "${1:-3}" "$root"/bench/scenarios/*.json > "$tmp/numpy.jsonl"
 /usr/bin/python3 - "$tmp/cpp.json" "$tmp/numpy.jsonl" <<'PY'
 import json, sys
+# Best of the repetitions on both sides: the least disturbed run of each.
 cpp = {}
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
-    if b.get("aggregate_name") == "median":
-        case, sensing = b["run_name"].split("/")[:2]
-        cpp[(case, sensing)] = (b["real_time"], b["per_visit"] * 1e9, int(b["threads"]))
+    if b.get("run_type") != "iteration":
+        continue
+    case, sensing = b["run_name"].split("/")[:2]
+    run = (b["real_time"], b["per_visit"] * 1e9, int(b["threads"]))
+    if (case, sensing) not in cpp or run < cpp[(case, sensing)]:
+        cpp[(case, sensing)] = run
 print("| case | sensing | ptzcov ms/iteration | ns per cell x camera visit | numpy ms/iteration | speed-up |")
 print("|---|---|---:|---:|---:|---:|")
 for line in open(sys.argv[2]):
