@@ -240,9 +240,11 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
   coverage::SensingParams defaults;
   coverage::Density density;
   problems.check([&] {
-    grid = scenario::parse_environment(object_at(doc, "environment", "environment"), "environment",
-                                       max_cells);
-    if (grid->dim() != 3) throw ScenarioError("environment.min", "ptzcovd needs a 3-D environment");
+    coverage::Grid parsed = scenario::parse_environment(
+        object_at(doc, "environment", "environment"), "environment", max_cells);
+    if (parsed.dim() != 3)
+      throw ScenarioError("environment.min", "ptzcovd needs a 3-D environment");
+    grid = std::move(parsed);  // only a 3-D grid is kept: the checks below index three axes
   });
   problems.check(
       [&] { model = scenario::parse_model(object_at(doc, "model", "model"), "model", defaults); });

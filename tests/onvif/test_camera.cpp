@@ -394,10 +394,12 @@ TEST(OnvifCamera, SettleWaitsForStablePositionAndFlagsStuckMoving) {
 
   *stuck = true;
   const auto start = drivers::Clock::now();
-  s = cam.settle(r, start + 400ms);
+  // Room for several polls even when the sanitizer build runs beside other tests: two stable
+  // polls are needed to tell "stuck" from "moving".
+  s = cam.settle(r, start + 2s);
   EXPECT_EQ(s.code, StatusCode::kTimeout);
   EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
-  EXPECT_LT(drivers::Clock::now() - start, 400ms + 1s);
+  EXPECT_LT(drivers::Clock::now() - start, 2s + 1s);
 }
 
 TEST(OnvifCamera, SnapshotThatIsNotAJpeg) {
