@@ -19,7 +19,7 @@ scene=$root/config/demo-scene.json
 fig4=$root/../shared/spec/scenarios/fig4_four_unlimited_mix32.json
 
 summary() {  # prints H at the first and last iteration of a trajectory on stdin
-  python3 -c 'import json, sys; t = json.load(sys.stdin)["trajectory"]; print(f"H {t[0][\"H\"]:.4f} -> {t[-1][\"H\"]:.4f} after {t[-1][\"iteration\"]} iterations")'
+  python3 -c 'import json, sys; t = json.load(sys.stdin)["trajectory"]; print("   H %.4f -> %.4f after %d iterations" % (t[0]["H"], t[-1]["H"], t[-1]["iteration"]))'
 }
 if [ -f "$fig4" ]; then
   echo "== Fig. 4: four corner cameras, density (32), unlimited range"
