@@ -273,14 +273,4 @@ Scenario parse_scenario_text(const std::string& text, const ParseOptions& option
   return parse_scenario(doc, options);
 }
 
-json to_json(const coverage::Density& density) {
-  json gs = json::array();
-  for (const auto& g : density.gaussians) {
-    gs.push_back({{"mean", std::vector<double>(g.mean.data(), g.mean.data() + g.mean.size())},
-                  {"sigma", g.sigma},
-                  {"weight", g.weight}});
-  }
-  return {{"base", density.base}, {"gaussians", gs}};
-}
-
 }  // namespace ptzcov::scenario

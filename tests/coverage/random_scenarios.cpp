@@ -125,9 +125,4 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
   return out;
 }
 
-double brute_force_H(const coverage::Site& site, const coverage::Model& model,
-                     const std::vector<Camera>& cameras) {
-  return brute_force_diagram(site, model, cameras).H;
-}
-
 }  // namespace ptzcov::test

@@ -37,10 +37,6 @@ RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& options)
 coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage::Model& model,
                                       const std::vector<coverage::Camera>& cameras);
 
-// H alone, by definition.
-double brute_force_H(const coverage::Site& site, const coverage::Model& model,
-                     const std::vector<coverage::Camera>& cameras);
-
 // The four model variants property tests run on, as gtest parameters.
 struct ModelCase {
   int dim;

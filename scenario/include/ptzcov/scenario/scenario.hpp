@@ -52,6 +52,4 @@ coverage::Camera parse_camera(const nlohmann::json& j, const std::string& path, 
                               const coverage::SensingParams& defaults, bool allow_unknown,
                               std::string& id);
 
-nlohmann::json to_json(const coverage::Density& density);
-
 }  // namespace ptzcov::scenario
