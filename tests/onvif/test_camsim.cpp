@@ -303,13 +303,14 @@ TEST_F(Camsim, StuckMovingEndsSettleInTimeout) {
   inject({{"stuck_moving", true}});
   drivers::PtzReading r;
   const auto start = drivers::Clock::now();
-  // 2 s leaves room for several polls even in the sanitizer build, where each GetStatus round
-  // trip is several times slower; two stable polls are needed to tell "stuck" from "moving".
-  const auto s = cam.settle(r, start + 2s);
+  // 4 s leaves room for several polls even in the sanitizer build on a loaded CI machine, where
+  // one GetStatus round trip has been seen to take over a second; two stable polls are needed
+  // to tell "stuck" from "moving". A poll that the deadline cuts short still reports MOVING.
+  const auto s = cam.settle(r, start + 4s);
   EXPECT_EQ(s.code, StatusCode::kTimeout) << s.message;
   EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
   EXPECT_TRUE(r.moving);
-  EXPECT_LT(drivers::Clock::now() - start, 2s + 1s);
+  EXPECT_LT(drivers::Clock::now() - start, 4s + 1s);
 }
 
 TEST_F(Camsim, BareHttpErrorIsHttpError) {

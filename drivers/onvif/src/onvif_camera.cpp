@@ -210,6 +210,13 @@ Status OnvifCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
   return s;
 }
 
+namespace {
+std::string settle_timeout_message(bool stuck_moving) {
+  return stuck_moving ? "settle: position stable but the camera still reports MOVING"
+                      : "settle: position still changing at the deadline";
+}
+}  // namespace
+
 Status OnvifCamera::settle(drivers::PtzReading& out, drivers::Deadline deadline) {
   drivers::PtzReading prev;
   int stable = 0;
@@ -217,7 +224,15 @@ Status OnvifCamera::settle(drivers::PtzReading& out, drivers::Deadline deadline)
   bool stuck_moving = false;
   while (true) {
     drivers::PtzReading r = prev;
-    if (Status s = read(r, deadline); !s.ok()) return s;
+    if (Status s = read(r, deadline); !s.ok()) {
+      // A poll cut short by the settle deadline is a settle timeout: the caller needs to know
+      // whether the camera was still moving, not that the last GetStatus lost the race.
+      if (s.code == StatusCode::kTimeout && have_prev) {
+        return make(StatusCode::kTimeout, settle_timeout_message(stuck_moving) + " (" +
+                                              s.message + ")");
+      }
+      return s;
+    }
     out = r;
     if (have_prev) {
       const bool same = std::abs(r.pose.pan - prev.pose.pan) <= config_.settle_tolerance &&
@@ -234,9 +249,7 @@ Status OnvifCamera::settle(drivers::PtzReading& out, drivers::Deadline deadline)
     have_prev = true;
     const auto next = drivers::Clock::now() + config_.poll_interval;
     if (next >= deadline) {
-      return make(StatusCode::kTimeout,
-                  stuck_moving ? "settle: position stable but the camera still reports MOVING"
-                               : "settle: position still changing at the deadline");
+      return make(StatusCode::kTimeout, settle_timeout_message(stuck_moving));
     }
     std::this_thread::sleep_until(next);
   }
