@@ -14,7 +14,7 @@ target_compile_definitions(coverage_tests PRIVATE PTZCOV_SHARED_DIR="${PTZCOV_SH
 gtest_discover_tests(coverage_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(simulate_cli_tests simulate_cli_test.cpp)
-target_link_libraries(simulate_cli_tests PRIVATE ptzcov_flags nlohmann_json::nlohmann_json GTest::gtest_main
+target_link_libraries(simulate_cli_tests PRIVATE ptzcov_flags ptzcov_test_support nlohmann_json::nlohmann_json GTest::gtest_main
                                                  ${OpenCV_LIBS})
 target_include_directories(simulate_cli_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(simulate_cli_tests PRIVATE

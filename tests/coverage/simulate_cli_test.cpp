@@ -1,10 +1,5 @@
 // ptzcov simulate as a user runs it: a real process, its stdout, stderr and exit code.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -15,52 +10,24 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-extern char** environ;
+#include "ptzcov/test/process.hpp"
 
 namespace {
 
+namespace test = ptzcov::test;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Outcome;
+using test::slurp;
 
 fs::path scratch() {
-  const fs::path dir = fs::path(PTZCOV_TEST_OUTPUT) / "simulate_cli";
-  fs::create_directories(dir);
-  return dir;
+  return test::scratch_dir("simulate_cli");
 }
 
-Outcome run(std::vector<std::string> args) {
-  // CTest runs tests as parallel processes: names carry the pid.
-  static int counter = 0;
-  const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  const fs::path out = scratch() / ("out-" + tag + ".txt");
-  const fs::path err = scratch() / ("err-" + tag + ".txt");
+test::Outcome run(std::vector<std::string> args) {
   args.insert(args.begin(), {PTZCOV_BIN, "simulate"});
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, PTZCOV_BIN, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return {};
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+  return test::run(std::move(args));
 }
 
 std::string scenario_path(const std::string& name) {

@@ -1,0 +1,125 @@
+// Service: ptzcovd's logic behind the API: the accepted configuration and density, their
+// persistence, the control loop's thread, and the published state that readers and the
+// WebSocket stream see.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/coverage/engine.hpp"
+#include "ptzcov/daemon/camera_link.hpp"
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/daemon/service_error.hpp"
+#include "ptzcov/daemon/tokens.hpp"
+
+namespace ptzcov::daemon {
+
+// The loop's counters for /metrics.
+struct ServiceMetrics {
+  std::int64_t iterations = 0;  // completed
+  double H = 0.0;               // of the last iteration
+  bool converged = false;
+  bool paused = false;
+  int cameras_total = 0;
+  int cameras_online = 0;
+  std::int64_t camera_io_errors = 0;    // failed camera calls (reads, moves, connects)
+  double last_iteration_seconds = 0.0;  // wall time of the last iteration, settling included
+  double compute_seconds_total = 0.0;   // time spent in the coverage core
+  std::int64_t state_saves = 0;
+  std::int64_t state_save_errors = 0;
+};
+
+class Service {
+ public:
+  struct Options {
+    std::string config_path;          // the operator's file, re-read by reload(); may be empty
+    std::filesystem::path state_dir;  // empty: nothing persists (tests of pure logic only)
+    CameraFactory factory = make_onvif_camera;
+    coverage::EngineOptions engine;
+    std::int64_t max_cells = coverage::Grid::kDefaultMaxCells;
+  };
+
+  // `config_doc` is the document `config` was parsed from (kept to answer GET /config). When
+  // the state directory holds accepted changes made against the same file content, they win
+  // over it; when the file changed since, the file wins (and that is logged). Throws
+  // ConfigError or StoreError when neither gives a usable configuration.
+  Service(nlohmann::json config_doc, Options options);
+  ~Service();  // stops the loop
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // Starts the loop thread. stop() asks it to finish its iteration (camera calls are bounded
+  // by their deadlines) and joins it; safe to call twice.
+  void start();
+  void stop();
+
+  // ---- reads: any thread, never wait for the loop ------------------------------------------
+  // GET /state: the last published state document, serialized once per publication.
+  std::shared_ptr<const std::string> state_text() const;
+  nlohmann::json state() const;
+  // GET /config: the accepted configuration document, without passwords and without "density"
+  // (that is /density).
+  nlohmann::json config() const;
+  nlohmann::json cameras() const;                      // GET /cameras: {"cameras": [...]}
+  nlohmann::json camera(const std::string& id) const;  // throws ServiceError 404
+  // GET /density: {"base", "gaussians": [{"id", "mean", "sigma", "weight"}],
+  //                "events": [{"id", "mean", "sigma", "weight", "ttl_s", "expires_at"}]}
+  nlohmann::json density() const;
+  // GET /coverage: the owner/quality raster at the measured poses of the last iteration. JSON:
+  // {"resolution": [nx, ny, nz], "min", "max", "camera_ids", "owner": [...], "quality": [...]}
+  // cell index = ix + nx * (iy + ny * iz); owner -1 where no camera sees the cell.
+  nlohmann::json coverage() const;
+  std::vector<std::uint8_t> coverage_png(int width_px) const;  // throws ServiceError 400/503
+  ServiceMetrics metrics() const;
+  ApiConfig api_config() const;  // as accepted at start (listener changes apply at restart)
+  std::optional<Role> authenticate(std::string_view bearer_token) const;
+  bool has_tokens() const;
+
+  // ---- writes: validated, persisted, then applied by the loop at its next iteration --------
+  // Each throws ServiceError (naming the field) and changes nothing when the request is bad,
+  // and returns only once the change is durable in the state directory.
+  // PUT /config: a whole configuration document, as in the config file. Cameras given without
+  // "password" keep the stored one when their id and url are unchanged. "density", if present,
+  // replaces the density. Returns the new GET /config.
+  nlohmann::json put_config(const nlohmann::json& doc);
+  nlohmann::json add_camera(const nlohmann::json& camera);  // POST /cameras; 409 on a taken id
+  nlohmann::json put_camera(const std::string& id, const nlohmann::json& camera);
+  void delete_camera(const std::string& id);
+  // PUT /density: {"base", "gaussians": [{"mean", "sigma", "weight", optional "id"}]}; events
+  // are kept. Returns the new GET /density.
+  nlohmann::json put_density(const nlohmann::json& doc);
+  nlohmann::json add_gaussian(const nlohmann::json& gaussian);  // returns it with its "id"
+  void delete_gaussian(const std::string& id);
+  // POST /events: {"position", "weight", "sigma", "ttl_s"}: a Gaussian that expires by itself.
+  nlohmann::json add_event(const nlohmann::json& event);  // returns it with "id", "expires_at"
+  void pause();
+  void resume();
+  void step();  // one iteration while paused (ignored when running)
+  // SIGHUP: re-read the config file; the file replaces the accepted configuration. Throws
+  // ConfigError and keeps the running configuration when the file is bad.
+  void reload();
+
+  // ---- stream -------------------------------------------------------------------------------
+  // Messages are JSON text: {"type": "state", "state": {...}} first (delivered through
+  // `initial`, atomically with the subscription, so no publication is missed or repeated), then
+  // {"type": "iteration", "state": {...}} after each iteration, {"type": "camera", "id",
+  // "status", "error", "iteration"} when a camera goes online or offline, {"type": "density",
+  // "density": {...}} and {"type": "config", "config": {...}} when those change. The callback runs
+  // on the loop's thread and must not block: queue the message and return.
+  using Subscriber = std::function<void(std::shared_ptr<const std::string> message)>;
+  std::uint64_t subscribe(Subscriber on_message, std::shared_ptr<const std::string>& initial);
+  void unsubscribe(std::uint64_t id);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ptzcov::daemon

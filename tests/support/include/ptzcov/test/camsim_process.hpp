@@ -1,0 +1,37 @@
+// CamsimProcess: a `ptzcov camsim` network on free loopback ports, for tests that need cameras.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "ptzcov/test/process.hpp"
+
+namespace ptzcov::test {
+
+class CamsimProcess {
+ public:
+  // Starts `ptzcov_bin camsim scene` on a pseudo-random port base, retrying other bases when the
+  // ports are taken, and waits for "camsim: ready". `only` restricts it to one camera id.
+  CamsimProcess(std::string ptzcov_bin, std::string scene, std::string only = {},
+                int port_base = 0);
+
+  bool ready() const noexcept { return ready_; }
+  int port_base() const noexcept { return port_base_; }
+  void kill() { process_->kill(); }
+  // Starts it again on the same ports (after kill()); returns whether it became ready.
+  bool restart();
+  // `ptzcov camsim scene --port-base N --print-config`: a ptzcovd configuration for it.
+  std::string print_config() const;
+
+ private:
+  bool launch();
+  std::string bin_, scene_, only_;
+  int port_base_ = 0;
+  bool ready_ = false;
+  std::unique_ptr<ChildProcess> process_;
+};
+
+// A pseudo-random base in 20000..49999 that differs between concurrently running test processes.
+int random_port_base();
+
+}  // namespace ptzcov::test
