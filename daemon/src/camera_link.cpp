@@ -36,6 +36,7 @@ void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                       drivers::Clock::time_point now) {
   online_ = false;
   connected_ = false;
+  ++io_errors_;
   last_error_ = std::string(drivers::to_string(status.code)) + ": " + status.message;
   backoff_s_ = backoff_s_ == 0.0 ? loop.retry_min_s : std::min(2.0 * backoff_s_, loop.retry_max_s);
   retry_at_ = now + std::chrono::duration_cast<drivers::Clock::duration>(
@@ -63,7 +64,18 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
   return true;
 }
 
-bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop) {
+bool CameraLink::same_connection(const CameraConfig& other) const {
+  return config_.id == other.id && config_.driver == other.driver && config_.url == other.url &&
+         config_.user == other.user && config_.password == other.password &&
+         config_.profile == other.profile;
+}
+
+void CameraLink::update_config(CameraConfig config) {
+  config_ = std::move(config);
+}
+
+bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
+                                 const std::atomic<bool>& cancel) {
   const auto now = drivers::Clock::now();
   if (const auto s = driver_->absolute_move(move, after(loop.io_timeout_s)); !s.ok()) {
     fail(s, loop, now);
@@ -75,6 +87,7 @@ bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopCon
   std::optional<drivers::NativePose> previous;
   while (drivers::Clock::now() < settle_by) {
     std::this_thread::sleep_for(std::chrono::duration<double>(loop.settle_poll_s));
+    if (cancel.load(std::memory_order_relaxed)) return true;
     drivers::PtzReading r;
     if (const auto s = driver_->read(r, std::min(settle_by, after(loop.io_timeout_s))); !s.ok()) {
       fail(s, loop, drivers::Clock::now());

@@ -1,6 +1,7 @@
 #include "ptzcov/daemon/control_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <future>
 #include <numbers>
@@ -29,20 +30,51 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 ControlLoop::ControlLoop(DaemonConfig config, const CameraFactory& factory,
                          coverage::EngineOptions engine)
-    : config_(std::move(config)), site_(config_.grid, config_.density), engine_(engine) {
+    : config_(std::move(config)),
+      site_(std::make_shared<const coverage::Site>(config_.grid, config_.density)),
+      engine_(engine) {
   links_.reserve(config_.cameras.size());
   for (const auto& cam : config_.cameras) links_.emplace_back(cam, factory);
 }
 
 void ControlLoop::set_density(coverage::Density density) {
-  site_ = coverage::Site(config_.grid, density);
+  site_ = std::make_shared<const coverage::Site>(config_.grid, density);
   config_.density = std::move(density);
+}
+
+void ControlLoop::reconfigure(DaemonConfig config, const CameraFactory& factory) {
+  std::vector<CameraLink> links;
+  links.reserve(config.cameras.size());
+  for (const auto& cam : config.cameras) {
+    const auto same = std::find_if(links_.begin(), links_.end(),
+                                   [&](const CameraLink& l) { return l.same_connection(cam); });
+    if (same != links_.end()) {
+      links.push_back(std::move(*same));
+      links.back().update_config(cam);
+    } else {
+      links.emplace_back(cam, factory);
+    }
+  }
+  links_ = std::move(links);
+  site_ = std::make_shared<const coverage::Site>(config.grid, config.density);
+  config_ = std::move(config);
 }
 
 IterationReport ControlLoop::step() {
   IterationReport report;
-  report.iteration = iteration_++;
+  report.iteration = ++iteration_;
   const auto now = drivers::Clock::now();
+  const auto start = std::chrono::steady_clock::now();
+  const auto finish = [&] {
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t i = 0; i < links_.size(); ++i) {
+      report.cameras[i].io_errors = links_[i].io_errors();
+      report.cameras[i].online = links_[i].online();
+      report.cameras[i].last_error = links_[i].last_error();
+    }
+    return report;
+  };
   for_each_concurrently(links_.size(),
                         [&](std::size_t i) { links_[i].refresh(config_.loop, now); });
 
@@ -70,11 +102,16 @@ IterationReport ControlLoop::step() {
     cam.limits.alpha_min = std::min(cam.limits.alpha_min, cam.half_angle);
     cam.limits.alpha_max = std::max(cam.limits.alpha_max, cam.half_angle);
     online.push_back(i);
+    report.model_camera_ids.push_back(r.id);
   }
-  if (cameras.empty()) return report;
+  report.model_cameras = cameras;
+  if (cameras.empty()) return finish();
 
+  const auto compute_start = std::chrono::steady_clock::now();
   const coverage::DiscreteStep law =
-      coverage::discrete_step(engine_, site_, config_.model, cameras);
+      coverage::discrete_step(engine_, *site_, config_.model, cameras);
+  report.compute_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - compute_start).count();
   report.H = law.start.H;
   const double tolerance = config_.loop.tolerance_deg * std::numbers::pi / 180.0;
   report.converged = true;
@@ -98,14 +135,10 @@ IterationReport ControlLoop::step() {
   }
   if (!report.converged) {
     for_each_concurrently(online.size(), [&](std::size_t k) {
-      links_[online[k]].move_and_settle(moves[k], config_.loop);
+      links_[online[k]].move_and_settle(moves[k], config_.loop, cancel_);
     });
-    for (std::size_t k = 0; k < online.size(); ++k) {
-      report.cameras[online[k]].online = links_[online[k]].online();
-      report.cameras[online[k]].last_error = links_[online[k]].last_error();
-    }
   }
-  return report;
+  return finish();
 }
 
 }  // namespace ptzcov::daemon

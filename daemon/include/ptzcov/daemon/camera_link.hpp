@@ -2,7 +2,9 @@
 // retry backoff, the last reading and the last error. Every call is bounded by a deadline.
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -26,14 +28,22 @@ class CameraLink {
   bool online() const noexcept { return online_; }
   const std::string& last_error() const noexcept { return last_error_; }
   const std::optional<drivers::PtzReading>& reading() const noexcept { return reading_; }
+  std::int64_t io_errors() const noexcept { return io_errors_; }  // failed calls so far
+
+  // Whether `other` reaches the same device the same way (a new calibration or sensing
+  // override does not need a new connection).
+  bool same_connection(const CameraConfig& other) const;
+  void update_config(CameraConfig config);  // only when same_connection(config)
 
   // Reads the pose; an offline camera whose retry time has come is reconnected first. A
   // failure marks it offline and schedules the next retry (doubling from retry_min_s up to
   // retry_max_s). Returns whether the camera is online with a fresh reading.
   bool refresh(const LoopConfig& loop, drivers::Clock::time_point now);
 
-  // Sends the move and polls until the position is stable and no axis moves, or the deadline.
-  bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop);
+  // Sends the move and polls until the position is stable and no axis moves, the settle
+  // deadline passes, or `cancel` is set (shutdown must not wait for a slow camera).
+  bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
+                       const std::atomic<bool>& cancel);
 
  private:
   void fail(const drivers::Status& status, const LoopConfig& loop, drivers::Clock::time_point now);
@@ -46,6 +56,7 @@ class CameraLink {
   std::optional<drivers::PtzReading> reading_;
   drivers::Clock::time_point retry_at_{};
   double backoff_s_ = 0.0;
+  std::int64_t io_errors_ = 0;
 };
 
 }  // namespace ptzcov::daemon

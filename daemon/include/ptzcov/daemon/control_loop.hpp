@@ -2,7 +2,9 @@
 // camera, compute the targets on the site model, move, settle, report.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,13 +29,19 @@ struct CameraReport {
   Eigen::Vector3d target_direction = Eigen::Vector3d::Zero();
   double target_half_angle = 0.0;
   double cell_mass = 0.0;
+  std::int64_t io_errors = 0;  // the camera's failed calls so far
 };
 
 struct IterationReport {
-  std::int64_t iteration = 0;
-  double H = 0.0;          // at the measured pose
-  bool converged = false;  // every target within tolerance of its camera's pose: nothing moved
-  std::vector<CameraReport> cameras;
+  std::int64_t iteration = 0;  // 1 for the first
+  double H = 0.0;              // at the measured pose
+  bool converged = false;      // every target within tolerance of its camera's pose: nothing moved
+  std::vector<CameraReport> cameras;  // in configuration order, online or not
+  // The online cameras at their measured poses, as the core saw them (for the raster).
+  std::vector<coverage::Camera> model_cameras;
+  std::vector<std::string> model_camera_ids;
+  double compute_seconds = 0.0;  // in the coverage core
+  double seconds = 0.0;          // the whole iteration, I/O and settling included
 };
 
 class ControlLoop {
@@ -47,15 +55,24 @@ class ControlLoop {
   IterationReport step();
 
   void set_density(coverage::Density density);
+  // A new configuration: cameras reached the same way keep their connection and state, the
+  // others are connected anew; the iteration count goes on.
+  void reconfigure(DaemonConfig config, const CameraFactory& factory);
+  // Ends a settle wait early (shutdown); camera calls already under way finish within their
+  // I/O deadline. The flag stays set.
+  void cancel() noexcept { cancel_.store(true); }
+
   const DaemonConfig& config() const noexcept { return config_; }
-  const coverage::Site& site() const noexcept { return site_; }
+  const coverage::Site& site() const noexcept { return *site_; }
+  std::shared_ptr<const coverage::Site> shared_site() const noexcept { return site_; }
 
  private:
   DaemonConfig config_;
-  coverage::Site site_;
+  std::shared_ptr<const coverage::Site> site_;
   coverage::Engine engine_;
   std::vector<CameraLink> links_;
   std::int64_t iteration_ = 0;
+  std::atomic<bool> cancel_{false};
 };
 
 }  // namespace ptzcov::daemon

@@ -44,6 +44,8 @@ class Service {
     CameraFactory factory = make_onvif_camera;
     coverage::EngineOptions engine;
     std::int64_t max_cells = coverage::Grid::kDefaultMaxCells;
+    // Bootstrap tokens (--token-file): added to those the state directory keeps, and kept.
+    TokenStore tokens;
   };
 
   // `config_doc` is the document `config` was parsed from (kept to answer GET /config). When

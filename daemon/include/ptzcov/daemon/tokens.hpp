@@ -27,6 +27,9 @@ class TokenStore {
   // ASCII characters without spaces; throws std::invalid_argument otherwise.
   void add(Role role, std::string_view token);
 
+  // Adds an already hashed token unless the same one is there; returns whether it was added.
+  bool add_hashed(Role role, const std::string& sha256_hex);
+
   // Lines "ROLE TOKEN"; blank lines and lines starting with '#' are skipped. Throws
   // std::invalid_argument naming the line on anything else.
   void add_from_text(std::string_view text, std::string_view source_name);

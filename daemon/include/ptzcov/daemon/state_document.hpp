@@ -1,0 +1,34 @@
+// The published state document (GET /state, the stream's messages) built from an iteration.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/daemon/control_loop.hpp"
+
+namespace ptzcov::daemon {
+
+struct StateFlags {
+  bool paused = false;
+  std::int64_t config_revision = 0;
+  std::int64_t density_revision = 0;
+};
+
+// {"iteration", "H", "converged", "paused", "updated_at", "iteration_seconds",
+//  "config_revision", "density_revision", "cameras": [{"id", "status", "position", "direction",
+//  "half_angle_deg", "native", "target", "cell_mass", "last_error", "io_errors"}]}.
+// Without a report (nothing has run yet) the iteration is 0, H null and cameras "unknown".
+nlohmann::json state_document(const DaemonConfig& config, const IterationReport* report,
+                              const StateFlags& flags);
+
+// A camera's configuration as the API shows it: the password replaced by "password_set".
+nlohmann::json redact_camera(const nlohmann::json& camera);
+
+// UTC, millisecond precision: 2026-12-13T19:30:00.123Z.
+std::string utc_timestamp_now();
+std::int64_t unix_ms_now();
+
+}  // namespace ptzcov::daemon

@@ -1,0 +1,58 @@
+#include "ptzcov/daemon/log.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+
+namespace ptzcov::daemon {
+namespace {
+
+std::atomic<int> threshold{static_cast<int>(LogLevel::kInfo)};
+
+// journald sets JOURNAL_STREAM for services whose stderr it reads; only then are the <N>
+// prefixes wanted (on a terminal they are noise).
+bool to_journal() {
+  static const bool journal = std::getenv("JOURNAL_STREAM") != nullptr;
+  return journal;
+}
+
+const char* name(LogLevel level) {
+  switch (level) {
+    case LogLevel::kError:
+      return "error";
+    case LogLevel::kWarning:
+      return "warning";
+    case LogLevel::kInfo:
+      return "info";
+    case LogLevel::kDebug:
+      return "debug";
+  }
+  return "info";
+}
+
+}  // namespace
+
+void set_log_threshold(LogLevel level) noexcept {
+  threshold.store(static_cast<int>(level));
+}
+
+void log(LogLevel level, std::string_view message) {
+  if (static_cast<int>(level) > threshold.load()) return;
+  std::string line;
+  if (to_journal()) line = "<" + std::to_string(static_cast<int>(level)) + ">";
+  line += name(level);
+  line += ": ";
+  line += message;
+  line += '\n';
+  // One write per line so that lines from different threads never interleave.
+  static std::mutex m;
+  std::lock_guard lock(m);
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
+}
+
+}  // namespace ptzcov::daemon

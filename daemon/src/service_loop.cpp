@@ -1,0 +1,223 @@
+// The service's loop thread: waits for work, applies accepted changes, iterates, publishes.
+#include <algorithm>
+#include <chrono>
+
+#include "ptzcov/daemon/log.hpp"
+#include "service_impl.hpp"
+
+namespace ptzcov::daemon {
+namespace {
+
+using nlohmann::json;
+using SteadyClock = std::chrono::steady_clock;
+
+SteadyClock::duration seconds(double s) {
+  return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+void Service::start() {
+  Impl& s = *impl_;
+  if (s.thread.joinable()) return;
+  std::int64_t config_revision = 0, density_revision = 0;
+  std::optional<DaemonConfig> config;
+  {
+    std::lock_guard lock(s.mutex);
+    s.stopping = false;
+    config = s.accepted.config;
+    config->density = s.accepted.density.effective();
+    config_revision = s.accepted.config_revision;
+    density_revision = s.accepted.density_revision;
+  }
+  s.loop = std::make_unique<ControlLoop>(std::move(*config), s.options.factory, s.options.engine);
+  s.thread = std::thread(
+      [&s, config_revision, density_revision] { s.run(config_revision, density_revision); });
+}
+
+void Service::stop() {
+  Impl& s = *impl_;
+  {
+    std::lock_guard lock(s.mutex);
+    s.stopping = true;
+    s.wake.notify_all();
+  }
+  if (s.loop) s.loop->cancel();
+  if (s.thread.joinable()) s.thread.join();
+}
+
+void Service::Impl::expire_events() {
+  std::lock_guard w(write_mutex);
+  Accepted next = accepted_copy();
+  if (!next.density.expire(unix_ms_now())) return;
+  try {
+    commit(std::move(next), false, true);
+  } catch (const ServiceError& e) {
+    // Not saved: the expired events stay in the file and are dropped again when it is loaded.
+    std::lock_guard lock(mutex);
+    accepted.density.expire(unix_ms_now());
+    ++accepted.density_revision;
+  }
+}
+
+void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
+  bool at_rest = false;
+  bool published_paused = false;
+  SteadyClock::time_point next_due = SteadyClock::now();
+  std::optional<IterationReport> last;
+  while (true) {
+    expire_events();
+    std::optional<DaemonConfig> config;
+    bool config_changed = false, density_changed = false;
+    {
+      std::unique_lock lock(mutex);
+      if (stopping) return;
+      if (paused != published_paused) {
+        published_paused = paused;
+        lock.unlock();
+        publish(last ? &*last : nullptr, loop->config(), loop.get(), "control");
+        continue;
+      }
+      config_changed = accepted.config_revision != seen_config;
+      density_changed = accepted.density_revision != seen_density;
+      bool go = false;
+      if (paused) {
+        if (step_requests > 0) {
+          --step_requests;
+          go = true;
+        }
+      } else {
+        go = config_changed || density_changed || !at_rest || SteadyClock::now() >= next_due;
+      }
+      if (!go) {
+        SteadyClock::time_point until =
+            paused ? SteadyClock::now() + std::chrono::hours(1) : next_due;
+        if (const auto expiry = accepted.density.next_expiry_ms()) {
+          const auto in =
+              std::chrono::milliseconds(std::max<std::int64_t>(0, *expiry - unix_ms_now()));
+          until = std::min(until, SteadyClock::now() + in + std::chrono::milliseconds(1));
+        }
+        wake.wait_until(lock, until);
+        continue;
+      }
+      if (config_changed || density_changed) {
+        config = accepted.config;
+        config->density = accepted.density.effective();
+        seen_config = accepted.config_revision;
+        seen_density = accepted.density_revision;
+      }
+    }
+    try {
+      if (config_changed) {
+        loop->reconfigure(std::move(*config), options.factory);
+        last_online.clear();  // re-announced: indices may have moved
+        last.reset();         // its cameras may no longer be the configured ones
+      } else if (density_changed) {
+        loop->set_density(std::move(config->density));
+      }
+      IterationReport report = loop->step();
+      last = std::move(report);
+      publish(&*last, loop->config(), loop.get(), "iteration");
+      const LoopConfig& lc = loop->config().loop;
+      at_rest = last->converged || last->model_cameras.empty();
+      next_due = SteadyClock::now() + seconds(last->model_cameras.empty()
+                                                  ? std::min(lc.rest_poll_s, lc.retry_min_s)
+                                                  : lc.rest_poll_s);
+    } catch (const std::exception& e) {
+      // The loop must outlive anything one iteration meets; wait a little and go on.
+      log_error(std::string("iteration failed: ") + e.what());
+      at_rest = true;
+      next_due = SteadyClock::now() + seconds(loop->config().loop.rest_poll_s);
+    }
+  }
+}
+
+void Service::Impl::publish(const IterationReport* report, const DaemonConfig& config,
+                            const ControlLoop* control_loop, const char* kind) {
+  StateFlags flags;
+  {
+    std::lock_guard lock(mutex);
+    flags.paused = paused;
+    flags.config_revision = accepted.config_revision;
+    flags.density_revision = accepted.density_revision;
+  }
+  auto snap = std::make_shared<Snapshot>();
+  snap->state = state_document(config, report, flags);
+  snap->state_text = std::make_shared<const std::string>(snap->state.dump());
+  snap->model = config.model;
+  if (control_loop && report) {
+    snap->site = control_loop->shared_site();
+    snap->cameras = report->model_cameras;
+    snap->camera_ids = report->model_camera_ids;
+  }
+  const std::string k = kind;
+  std::vector<std::shared_ptr<const std::string>> messages;
+  if (report && k == "iteration") {
+    last_online.resize(report->cameras.size(), false);
+    for (std::size_t i = 0; i < report->cameras.size(); ++i) {
+      const CameraReport& c = report->cameras[i];
+      if (c.online == last_online[i] && report->iteration > 1) continue;
+      if (!c.online && report->iteration == 1 && c.last_error.empty()) continue;
+      last_online[i] = c.online;
+      if (c.online) {
+        log_info("camera " + c.id + " online");
+      } else {
+        log_warning("camera " + c.id + " offline: " + c.last_error);
+      }
+      messages.push_back(
+          std::make_shared<const std::string>(json({{"type", "camera"},
+                                                    {"id", c.id},
+                                                    {"status", c.online ? "online" : "offline"},
+                                                    {"error", c.last_error},
+                                                    {"iteration", report->iteration}})
+                                                  .dump()));
+    }
+  }
+  if (k != "state") {
+    json m = {{"type", k}, {"state", snap->state}};
+    if (k == "control") m["paused"] = flags.paused;
+    messages.push_back(std::make_shared<const std::string>(m.dump()));
+  }
+
+  std::lock_guard order(delivery_mutex);
+  std::vector<Subscriber> targets;
+  {
+    std::lock_guard lock(snapshot_mutex);
+    snapshot = std::move(snap);
+    if (report) {
+      metrics.iterations = report->iteration;
+      metrics.H = report->H;
+      metrics.converged = report->converged;
+      metrics.cameras_total = static_cast<int>(report->cameras.size());
+      metrics.cameras_online =
+          static_cast<int>(std::count_if(report->cameras.begin(), report->cameras.end(),
+                                         [](const CameraReport& c) { return c.online; }));
+      std::int64_t errors = 0;
+      for (const auto& c : report->cameras) errors += c.io_errors;
+      metrics.camera_io_errors = std::max(metrics.camera_io_errors, errors);
+      if (k == "iteration") {
+        metrics.last_iteration_seconds = report->seconds;
+        metrics.compute_seconds_total += report->compute_seconds;
+      }
+    } else {
+      metrics.cameras_total = static_cast<int>(config.cameras.size());
+    }
+    metrics.paused = flags.paused;
+    for (const auto& [id, s] : subscribers) targets.push_back(s);
+  }
+  for (const auto& m : messages)
+    for (const auto& s : targets) s(m);
+}
+
+void Service::Impl::broadcast(const json& message) {
+  const auto text = std::make_shared<const std::string>(message.dump());
+  std::lock_guard order(delivery_mutex);
+  std::vector<Subscriber> targets;
+  {
+    std::lock_guard lock(snapshot_mutex);
+    for (const auto& [id, s] : subscribers) targets.push_back(s);
+  }
+  for (const auto& s : targets) s(text);
+}
+
+}  // namespace ptzcov::daemon
