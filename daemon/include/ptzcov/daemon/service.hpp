@@ -114,7 +114,8 @@ class Service {
   // {"type": "iteration", "state": {...}} after each iteration, {"type": "camera", "id",
   // "status", "error", "iteration"} when a camera goes online or offline, {"type": "density",
   // "density": {...}} and {"type": "config", "config": {...}} when those change. The callback runs
-  // on the loop's thread and must not block: queue the message and return.
+  // on the loop's thread (or a writer's) and must not block: queue the message and return. It
+  // may be called until unsubscribe() returns, so whatever it touches must outlive that.
   using Subscriber = std::function<void(std::shared_ptr<const std::string> message)>;
   std::uint64_t subscribe(Subscriber on_message, std::shared_ptr<const std::string>& initial);
   void unsubscribe(std::uint64_t id);
