@@ -1,0 +1,139 @@
+#include "daemon_client.hpp"
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "ptzcov/onvif/http_client.hpp"
+
+namespace ptzcov::test {
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace net = boost::asio;
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+
+fs::path write_daemon_files(const CamsimProcess& sim, const fs::path& dir,
+                            const json& loop_overrides) {
+  fs::create_directories(dir);
+  json doc = json::parse(sim.print_config());
+  doc["loop"] = {{"io_timeout_s", 1.0}, {"settle_poll_s", 0.05}, {"settle_timeout_s", 10.0},
+                 {"rest_poll_s", 0.3},  {"retry_min_s", 0.2},    {"retry_max_s", 0.5}};
+  for (const auto& [k, v] : loop_overrides.items()) doc["loop"][k] = v;
+  const fs::path config = dir / "config.json";
+  std::ofstream(config) << doc.dump(2);
+  std::ofstream(dir / "tokens.txt") << "# role token\nadmin " << kAdminToken << "\noperator "
+                                    << kOperatorToken << "\nviewer " << kViewerToken << "\n";
+  return config;
+}
+
+DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name) {
+  static int counter = 0;
+  const fs::path log = dir / (log_name + "-" + std::to_string(counter++) + ".log");
+  process_ = std::make_unique<ChildProcess>(
+      std::vector<std::string>{PTZCOVD_BIN, "--config", (dir / "config.json").string(),
+                               "--state-dir", (dir / "state").string(), "--listen", "127.0.0.1:0",
+                               "--token-file", (dir / "tokens.txt").string()},
+      log);
+  if (!process_->wait_for_output("listening on http://127.0.0.1:", std::chrono::seconds(20)))
+    return;
+  std::smatch m;
+  const std::string out = process_->output();
+  if (std::regex_search(out, m, std::regex("listening on http://127\\.0\\.0\\.1:([0-9]+)/"))) {
+    port_ = std::stoi(m[1]);
+  }
+}
+
+json Reply::json() const {
+  return nlohmann::json::parse(body);
+}
+
+Reply http(int port, const std::string& method, const std::string& target, const std::string& body,
+           const std::string& token) {
+  onvif::HttpClient client;
+  onvif::HttpRequest r;
+  r.method = method;
+  r.host = "127.0.0.1";
+  r.port = static_cast<std::uint16_t>(port);
+  r.target = target;
+  if (!token.empty()) r.headers.push_back({"Authorization", "Bearer " + token});
+  if (!body.empty()) r.headers.push_back({"Content-Type", "application/json"});
+  r.body = body;
+  const auto result = client.send(r, drivers::Clock::now() + std::chrono::seconds(15));
+  if (!result.ok()) return {};
+  return {result.response.status, result.response.body, result.response.header("Content-Type")};
+}
+
+std::optional<json> wait_for_state(int port, const std::function<bool(const json&)>& pred,
+                                   std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    const Reply r = http(port, "GET", "/api/v1/state", {}, kViewerToken);
+    if (r.status == 200) {
+      const json state = r.json();
+      if (pred(state)) return state;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return std::nullopt;
+}
+
+struct StreamClient::Impl {
+  net::io_context ioc;
+  websocket::stream<beast::tcp_stream> ws{ioc};
+  beast::flat_buffer buffer;
+  bool broken = false;
+};
+
+StreamClient::StreamClient(int port, const std::string& token) : impl_(std::make_unique<Impl>()) {
+  try {
+    net::ip::tcp::endpoint ep(net::ip::make_address("127.0.0.1"),
+                              static_cast<unsigned short>(port));
+    beast::get_lowest_layer(impl_->ws).expires_after(std::chrono::seconds(10));
+    beast::get_lowest_layer(impl_->ws).connect(ep);
+    beast::get_lowest_layer(impl_->ws).expires_never();
+    impl_->ws.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/stream?token=" + token);
+    connected_ = true;
+  } catch (const std::exception&) {
+    connected_ = false;
+  }
+}
+
+StreamClient::~StreamClient() {
+  if (!connected_ || impl_->broken) return;
+  beast::error_code ec;
+  beast::get_lowest_layer(impl_->ws).socket().close(ec);
+}
+
+std::optional<json> StreamClient::next(std::chrono::milliseconds timeout) {
+  if (!connected_ || impl_->broken) return std::nullopt;
+  bool done = false;
+  beast::error_code result;
+  impl_->buffer.clear();
+  impl_->ws.async_read(impl_->buffer, [&](beast::error_code ec, std::size_t) {
+    done = true;
+    result = ec;
+  });
+  impl_->ioc.restart();
+  impl_->ioc.run_for(timeout);
+  if (!done) {
+    // A cancelled read leaves the stream unusable; the client is finished.
+    impl_->broken = true;
+    beast::get_lowest_layer(impl_->ws).cancel();
+    impl_->ioc.restart();
+    impl_->ioc.run();
+    return std::nullopt;
+  }
+  if (result) {
+    impl_->broken = true;
+    return std::nullopt;
+  }
+  return json::parse(beast::buffers_to_string(impl_->buffer.data()));
+}
+
+}  // namespace ptzcov::test

@@ -1,0 +1,70 @@
+// What the ptzcovd tests drive: the daemon process, a REST client and a WebSocket client.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/test/camsim_process.hpp"
+#include "ptzcov/test/process.hpp"
+
+namespace ptzcov::test {
+
+inline const std::string kAdminToken = "admin-token-for-tests-0001";
+inline const std::string kOperatorToken = "operator-token-for-tests-01";
+inline const std::string kViewerToken = "viewer-token-for-tests-0001";
+
+// Writes a ptzcovd config for `sim` (loop timings shortened for tests) and a token file into
+// `dir`; returns the config's path.
+std::filesystem::path write_daemon_files(const CamsimProcess& sim, const std::filesystem::path& dir,
+                                         const nlohmann::json& loop_overrides = {});
+
+class DaemonProcess {
+ public:
+  // ptzcovd --config dir/config.json --state-dir dir/state --listen 127.0.0.1:0
+  //         --token-file dir/tokens.txt; waits for its "listening on" line.
+  explicit DaemonProcess(const std::filesystem::path& dir, const std::string& log_name = "ptzcovd");
+  bool ready() const noexcept { return port_ > 0; }
+  int port() const noexcept { return port_; }
+  ChildProcess& process() { return *process_; }
+
+ private:
+  std::unique_ptr<ChildProcess> process_;
+  int port_ = 0;
+};
+
+struct Reply {
+  int status = 0;  // 0: no response
+  std::string body;
+  std::string content_type;
+  nlohmann::json json() const;
+};
+
+Reply http(int port, const std::string& method, const std::string& target,
+           const std::string& body = {}, const std::string& token = kAdminToken);
+
+// Polls GET /state until `pred` holds; returns the state, or nothing at the timeout.
+std::optional<nlohmann::json> wait_for_state(int port,
+                                             const std::function<bool(const nlohmann::json&)>& pred,
+                                             std::chrono::milliseconds timeout);
+
+class StreamClient {
+ public:
+  StreamClient(int port, const std::string& token = kViewerToken);
+  ~StreamClient();
+  bool connected() const noexcept { return connected_; }
+  // The next message, or nothing when none came within `timeout` or the connection closed.
+  std::optional<nlohmann::json> next(std::chrono::milliseconds timeout);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool connected_ = false;
+};
+
+}  // namespace ptzcov::test

@@ -1,0 +1,240 @@
+// ptzcovd's lifecycle: sd_notify, SIGTERM, SIGHUP, --check-config, restarts and kill -9.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "daemon_client.hpp"
+#include "ptzcov/daemon/state_store.hpp"
+
+namespace ptzcov {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kScene = std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = test::scratch_dir("ptzcovd") / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A NOTIFY_SOCKET as systemd offers it: a unix datagram socket; collects what the daemon sends.
+class NotifySocket {
+ public:
+  explicit NotifySocket(const fs::path& path) : path_(path) {
+    fs::remove(path_);
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
+    ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    timeval tv{0, 100000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    reader_ = std::thread([this] {
+      char buffer[4096];
+      while (!done_) {
+        const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+        if (n <= 0) continue;
+        std::lock_guard lock(m_);
+        messages_.emplace_back(buffer, static_cast<std::size_t>(n));
+      }
+    });
+  }
+  ~NotifySocket() {
+    done_ = true;
+    reader_.join();
+    ::close(fd_);
+  }
+  std::vector<std::string> messages() {
+    std::lock_guard lock(m_);
+    return messages_;
+  }
+  bool wait_for(const std::string& needle, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      for (const auto& m : messages())
+        if (m.find(needle) != std::string::npos) return true;
+      std::this_thread::sleep_for(20ms);
+    }
+    return false;
+  }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+  std::atomic<bool> done_{false};
+  std::mutex m_;
+  std::vector<std::string> messages_;
+  std::thread reader_;
+};
+
+// READY=1 only once the API answers, WATCHDOG=1 at half the interval, STOPPING=1 and exit 0 on
+// SIGTERM within a few seconds.
+TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("notify");
+  test::write_daemon_files(sim, dir);
+  NotifySocket notify(dir / "notify.sock");
+  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  test::DaemonProcess daemon(dir);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/health", {}, "").status, 200);
+  ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s));
+  ASSERT_TRUE(notify.wait_for("STATUS=iteration", 10s));
+  // Let the loop get busy moving cameras, then stop it mid-iteration.
+  const auto t0 = std::chrono::steady_clock::now();
+  daemon.process().signal(SIGTERM);
+  const auto code = daemon.process().wait_exit(10s);
+  ASSERT_TRUE(code.has_value()) << "still running 10 s after SIGTERM";
+  EXPECT_EQ(*code, 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  EXPECT_TRUE(notify.wait_for("STOPPING=1", 1s));
+  const auto messages = notify.messages();
+  const auto ready = std::find_if(messages.begin(), messages.end(), [](const std::string& m) {
+    return m.find("READY=1") != std::string::npos;
+  });
+  EXPECT_EQ(ready, messages.begin()) << "something was sent before READY=1";
+}
+
+// SIGHUP re-reads the file; a bad file is refused and the running configuration kept.
+TEST(PtzcovdLifecycle, SighupReloadsTheConfigFile) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("sighup");
+  const fs::path config = test::write_daemon_files(sim, dir);
+  test::DaemonProcess daemon(dir);
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  json doc = json::parse(test::slurp(config));
+  doc["loop"]["tolerance_deg"] = 0.5;
+  std::ofstream(config) << doc.dump();
+  daemon.process().signal(SIGHUP);
+  ASSERT_TRUE(daemon.process().wait_for_output("configuration reloaded", 10s));
+  EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/config").json()["loop"]["tolerance_deg"],
+            0.5);
+  std::ofstream(config) << R"({"environment": 3})";
+  daemon.process().signal(SIGHUP);
+  ASSERT_TRUE(daemon.process().wait_for_output("reload refused", 10s));
+  EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/config").json()["loop"]["tolerance_deg"],
+            0.5);
+  EXPECT_TRUE(daemon.process().running());
+}
+
+TEST(PtzcovdLifecycle, CheckConfigListsEveryProblemByField) {
+  const fs::path dir = fresh_dir("check");
+  std::ofstream(dir / "bad.json")
+      << R"({"environment": {"min": [0,0,0], "max": [1,1], "resolution": [2,2,2]},
+    "model": {"sensing": "sideways"}, "density": {"base": -1}, "cameras": [{"id": "a b"}], "extra": 1})";
+  const auto bad = test::run({PTZCOVD_BIN, "--check-config", (dir / "bad.json").string()});
+  EXPECT_EQ(bad.code, 2);
+  for (const char* field :
+       {"environment.max", "model.sensing", "density.base", "cameras[0].id", "extra"})
+    EXPECT_NE(bad.err.find(field), std::string::npos) << field << " not in:\n" << bad.err;
+  const auto good = test::run({PTZCOVD_BIN, "--check-config",
+                               std::string(PTZCOV_SOURCE_DIR) + "/config/ptzcovd.example.json"});
+  EXPECT_EQ(good.code, 0) << good.err;
+  const auto usage = test::run({PTZCOVD_BIN, "--listen", "nowhere"});
+  EXPECT_EQ(usage.code, 2);
+  EXPECT_NE(usage.err.find("--listen"), std::string::npos);
+}
+
+// kill -9 in the middle of a stream of density writes: after a restart every acknowledged
+// write is there and the state files are valid.
+TEST(PtzcovdLifecycle, Kill9LosesNoAcknowledgedWrite) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("kill9");
+  test::write_daemon_files(sim, dir);
+  std::set<std::string> acknowledged;
+  {
+    test::DaemonProcess daemon(dir);
+    ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+    std::atomic<bool> stop{false};
+    std::mutex m;
+    std::thread writer([&] {
+      for (int k = 0; !stop; ++k) {
+        const std::string body = "{\"mean\": [" + std::to_string(0.5 + 0.01 * (k % 400)) +
+                                 ", 3, 0], \"sigma\": 0.4, \"weight\": 1}";
+        const auto r = test::http(daemon.port(), "POST", "/api/v1/density/gaussians", body,
+                                  test::kOperatorToken);
+        if (r.status == 0) break;  // the daemon is gone
+        if (r.status == 201) {
+          std::lock_guard lock(m);
+          acknowledged.insert(r.json()["id"].get<std::string>());
+        }
+        if (k > 900) break;  // the density's component limit is 1000
+      }
+    });
+    std::this_thread::sleep_for(1500ms);
+    ::kill(daemon.process().pid(), SIGKILL);
+    stop = true;
+    writer.join();
+    daemon.process().kill();
+  }
+  ASSERT_GT(acknowledged.size(), 5u) << "too few writes to test anything";
+  const daemon::StateStore store(dir / "state");
+  for (const char* name : {"config", "density"}) {
+    const auto loaded = store.load(name);
+    EXPECT_TRUE(loaded.doc.has_value()) << name;
+    EXPECT_TRUE(loaded.problem.empty()) << name << ": " << loaded.problem;
+  }
+  test::DaemonProcess again(dir, "ptzcovd-again");
+  ASSERT_TRUE(again.ready()) << again.process().output();
+  const json density =
+      test::http(again.port(), "GET", "/api/v1/density", {}, test::kViewerToken).json();
+  std::set<std::string> present;
+  for (const auto& g : density["gaussians"]) present.insert(g["id"].get<std::string>());
+  for (const auto& id : acknowledged)
+    EXPECT_TRUE(present.count(id)) << id << " was acknowledged but lost";
+}
+
+// A restart (SIGTERM, start again) restores the API's changes to density and configuration.
+TEST(PtzcovdLifecycle, RestartRestoresDensityAndConfig) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("restart");
+  test::write_daemon_files(sim, dir);
+  json density, config;
+  {
+    test::DaemonProcess daemon(dir);
+    ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+    ASSERT_EQ(test::http(
+                  daemon.port(), "PUT", "/api/v1/density",
+                  R"({"base": 0.3, "gaussians": [{"mean": [1, 5, 0], "sigma": 0.7, "weight": 9}]})",
+                  test::kOperatorToken)
+                  .status,
+              200);
+    json cam = test::http(daemon.port(), "GET", "/api/v1/cameras/cam2").json();
+    cam["sigma"] = 0.9;
+    ASSERT_EQ(test::http(daemon.port(), "PUT", "/api/v1/cameras/cam2", cam.dump()).status, 200);
+    density = test::http(daemon.port(), "GET", "/api/v1/density").json();
+    config = test::http(daemon.port(), "GET", "/api/v1/config").json();
+    daemon.process().signal(SIGTERM);
+    ASSERT_EQ(daemon.process().wait_exit(10s), 0);
+  }
+  test::DaemonProcess again(dir, "ptzcovd-again");
+  ASSERT_TRUE(again.ready()) << again.process().output();
+  EXPECT_EQ(test::http(again.port(), "GET", "/api/v1/density").json(), density);
+  EXPECT_EQ(test::http(again.port(), "GET", "/api/v1/config").json(), config);
+  EXPECT_EQ(config["cameras"][1]["sigma"], 0.9);
+}
+
+}  // namespace
+}  // namespace ptzcov

@@ -1,0 +1,237 @@
+// ptzcovd: the PTZ coverage service: the control loop on the cameras, the REST/WebSocket API and
+// the dashboard, in one foreground process with systemd's lifecycle.
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "options.hpp"
+#include "ptzcov/api/server.hpp"
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/daemon/log.hpp"
+#include "ptzcov/daemon/service.hpp"
+#include "ptzcov/daemon/state_store.hpp"
+#include "systemd.hpp"
+
+namespace {
+
+using namespace ptzcov;
+using daemon::log_error;
+using daemon::log_info;
+using daemon::log_warning;
+
+// Signal handlers only set these; the main thread acts on them.
+volatile std::sig_atomic_t stop_requested = 0;
+volatile std::sig_atomic_t reload_requested = 0;
+
+extern "C" void on_stop(int) {
+  stop_requested = 1;
+}
+extern "C" void on_reload(int) {
+  reload_requested = 1;
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sigemptyset(&sa.sa_mask);
+  sa.sa_handler = on_stop;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  sa.sa_handler = on_reload;
+  sigaction(SIGHUP, &sa, nullptr);
+  sa.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &sa, nullptr);  // a peer closing mid-write is an error code, not a death
+}
+
+std::optional<std::string> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void print_problems(const std::string& path, const daemon::ConfigError& e) {
+  for (const auto& p : e.problems())
+    std::cerr << "ptzcovd: " << path << ": " << p.field << ": " << p.reason << "\n";
+}
+
+// The configuration file as a document, checked. Exits the process (2) on any problem.
+nlohmann::json load_config_or_exit(const std::string& path) {
+  const auto text = read_file(path);
+  if (!text) {
+    std::cerr << "ptzcovd: " << path << ": cannot read the config file\n";
+    std::exit(2);
+  }
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(*text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "ptzcovd: " << path << ": malformed JSON: " << e.what() << "\n";
+    std::exit(2);
+  }
+  try {
+    (void)daemon::parse_config(doc);
+  } catch (const daemon::ConfigError& e) {
+    print_problems(path, e);
+    std::exit(2);
+  }
+  return doc;
+}
+
+std::string status_line(const daemon::ServiceMetrics& m) {
+  char h[32];
+  std::snprintf(h, sizeof h, "%.6g", m.H);
+  return "iteration " + std::to_string(m.iterations) + ", H " + h + ", " +
+         std::to_string(m.cameras_online) + "/" + std::to_string(m.cameras_total) +
+         " cameras online, " +
+         (m.paused      ? "paused"
+          : m.converged ? "at rest"
+                        : "moving");
+}
+
+int run(const daemon_cli::DaemonOptions& o) {
+  nlohmann::json doc = load_config_or_exit(o.config_path);
+  if (o.check_only) {
+    const auto config = daemon::parse_config(doc);
+    std::cout << o.config_path << ": OK (" << config.cameras.size() << " cameras, "
+              << config.grid.cell_count() << " cells)\n";
+    return 0;
+  }
+  daemon::Service::Options so;
+  so.config_path = o.config_path;
+  so.state_dir = o.state_dir;
+  if (!o.token_file.empty()) {
+    const auto text = read_file(o.token_file);
+    if (!text) {
+      std::cerr << "ptzcovd: " << o.token_file << ": cannot read the token file\n";
+      return 2;
+    }
+    try {
+      so.tokens.add_from_text(*text, o.token_file);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "ptzcovd: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  install_signal_handlers();
+  std::optional<daemon::Service> service;
+  try {
+    service.emplace(doc, std::move(so));
+  } catch (const daemon::ConfigError& e) {
+    print_problems(o.config_path, e);
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(std::string("cannot start: ") + e.what());
+    return 1;
+  }
+  if (!service->has_tokens()) {
+    log_warning(
+        "no API tokens: every request but /health and the dashboard's files gets 401 "
+        "(start once with --token-file)");
+  }
+  api::ServerOptions server_options = api::options_from(service->api_config());
+  if (o.listen_host) server_options.host = *o.listen_host;
+  if (o.listen_port) server_options.port = *o.listen_port;
+  if (!o.web_root.empty()) server_options.web_root = o.web_root;
+  api::Server server(*service, server_options);
+  try {
+    server.start();
+  } catch (const std::exception& e) {
+    log_error(std::string("cannot listen: ") + e.what());
+    return 1;
+  }
+  service->start();
+  const bool tls = !server_options.tls_certificate.empty();
+  const std::string host = server_options.host.find(':') != std::string::npos
+                               ? "[" + server_options.host + "]"
+                               : server_options.host;
+  const std::string url = std::string(tls ? "https" : "http") + "://" + host + ":" +
+                          std::to_string(server.port()) + "/";
+  log_info("listening on " + url + " (API " + url + "api/v1/, dashboard " + url + ")");
+  daemon_cli::notify_ready("listening on " + url);
+
+  const auto watchdog = daemon_cli::watchdog_period();
+  auto next_watchdog = std::chrono::steady_clock::now();
+  auto next_status = std::chrono::steady_clock::now();
+  std::string last_status;
+  while (!stop_requested) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto now = std::chrono::steady_clock::now();
+    if (reload_requested) {
+      reload_requested = 0;
+      daemon_cli::notify_reloading();
+      try {
+        service->reload();
+      } catch (const daemon::ConfigError& e) {
+        for (const auto& p : e.problems())
+          log_error("reload: " + o.config_path + ": " + p.field + ": " + p.reason);
+        log_error("reload refused; the running configuration is kept");
+      } catch (const std::exception& e) {
+        log_error(std::string("reload failed: ") + e.what());
+      }
+      daemon_cli::notify_ready(status_line(service->metrics()));
+    }
+    if (watchdog && now >= next_watchdog) {
+      daemon_cli::notify_watchdog();
+      next_watchdog = now + *watchdog;
+    }
+    if (now >= next_status) {
+      const std::string status = status_line(service->metrics());
+      if (status != last_status) daemon_cli::notify_status(status);
+      last_status = status;
+      next_status = now + std::chrono::seconds(2);
+    }
+  }
+  daemon_cli::notify_stopping();
+  log_info("stopping");
+  server.stop();
+  service->stop();
+  log_info("stopped");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string_view> args(argv + 1, argv + argc);
+  daemon_cli::DaemonOptions options;
+  try {
+    options = daemon_cli::parse_options(args);
+  } catch (const cli::UsageError& e) {
+    std::cerr << "ptzcovd: " << e.what() << "\n(ptzcovd --help for usage)\n";
+    return 2;
+  }
+  if (options.help) {
+    std::cout << daemon_cli::kUsage;
+    return 0;
+  }
+  if (options.version) {
+    std::cout << "ptzcovd " << PTZCOV_VERSION << "\n";
+    return 0;
+  }
+  if (const char* level = std::getenv("PTZCOV_LOG_LEVEL")) {
+    const std::string l = level;
+    daemon::set_log_threshold(l == "debug"     ? daemon::LogLevel::kDebug
+                              : l == "warning" ? daemon::LogLevel::kWarning
+                              : l == "error"   ? daemon::LogLevel::kError
+                                               : daemon::LogLevel::kInfo);
+  }
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    log_error(std::string("fatal: ") + e.what());
+    return 1;
+  }
+}
