@@ -3,3 +3,10 @@ add_executable(coverage_bench coverage_bench.cpp)
 target_link_libraries(coverage_bench PRIVATE ptzcov_flags ptzcov_scenario benchmark::benchmark)
 target_compile_definitions(coverage_bench PRIVATE
   PTZCOV_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+
+# The WebSocket side of scripts/loadbench.sh: many stream clients on one io_context.
+if(TARGET ptzcovd)
+  find_package(Boost 1.81 REQUIRED)
+  add_executable(ws_load ws_load.cpp)
+  target_link_libraries(ws_load PRIVATE ptzcov_flags Boost::headers Threads::Threads)
+endif()

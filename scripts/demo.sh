@@ -3,8 +3,10 @@
 #  1. runs the discrete law offline on the paper's Fig. 4 four-camera set-up and on the demo
 #     room (config/demo-scene.json) and renders both (out/demo/*.png);
 #  2. serves the demo room's three simulated ONVIF cameras on 127.0.0.1:8081-8083 and probes
-#     each one with the real ONVIF driver, then keeps them serving until Ctrl-C
-#     (--once: stop after the probes).
+#     each one with the real ONVIF driver;
+#  3. runs ptzcovd on them (API and dashboard on 127.0.0.1:8080, or $PTZCOV_DEMO_PORT) and
+#     prints the dashboard's URL; Ctrl-C stops everything (--once: stop once the cameras are at
+#     rest, after printing the state).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 once=0
@@ -13,6 +15,7 @@ once=0
 export PTZCOV_BUILD_DIR=${PTZCOV_BUILD_DIR:-$root/build}
 "$root/scripts/build.sh"
 bin=$PTZCOV_BUILD_DIR/tools/ptzcov/ptzcov
+PTZCOVD_BIN=$PTZCOV_BUILD_DIR/tools/ptzcovd/ptzcovd
 out=$root/out/demo
 mkdir -p "$out"
 scene=$root/config/demo-scene.json
@@ -46,7 +49,41 @@ for i in $(seq 0 $((cameras - 1))); do
 done
 "$bin" camsim "$scene" --port-base 8081 --print-config > "$out/ptzcovd.json"
 echo "   a ptzcovd configuration for these cameras: $out/ptzcovd.json"
-if [ $once = 0 ]; then
-  echo "== Cameras serving; Ctrl-C stops them."
-  wait $camsim
+
+port=${PTZCOV_DEMO_PORT:-8080}
+tokens=$out/tokens.txt
+if [ ! -s "$tokens" ]; then  # kept across runs so that a bookmarked dashboard link stays valid
+  umask 077
+  printf 'admin %s\n' "$(head -c 18 /dev/urandom | base64 | tr '+/' '-_')" > "$tokens"
 fi
+token=$(awk '$1 == "admin" { print $2; exit }' "$tokens")
+echo "== ptzcovd on the simulated cameras (state in $out/state)"
+"$PTZCOVD_BIN" --config "$out/ptzcovd.json" --state-dir "$out/state" --listen "127.0.0.1:$port" \
+  --token-file "$tokens" --web-root "$root/web" 2> "$out/ptzcovd.log" &
+daemon=$!
+trap 'kill $daemon 2> /dev/null || true; wait $daemon 2> /dev/null || true;
+      kill $camsim 2> /dev/null || true; wait $camsim 2> /dev/null || true' EXIT
+for _ in $(seq 100); do
+  grep -q "listening on" "$out/ptzcovd.log" && break
+  kill -0 $daemon 2> /dev/null || { cat "$out/ptzcovd.log"; exit 1; }
+  sleep 0.1
+done
+grep -q "listening on" "$out/ptzcovd.log" || { cat "$out/ptzcovd.log"; exit 1; }
+echo "   dashboard: http://127.0.0.1:$port/#token=$token"
+echo "   API:       curl -H 'Authorization: Bearer $token' http://127.0.0.1:$port/api/v1/state"
+echo "   log:       $out/ptzcovd.log"
+state() { curl -sf -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/state"; }
+if [ $once = 1 ]; then
+  for _ in $(seq 600); do
+    state | python3 -c 'import json, sys; sys.exit(0 if json.load(sys.stdin)["converged"] else 1)' && break
+    sleep 0.1
+  done
+  state | python3 -c 'import json, sys
+s = json.load(sys.stdin)
+print("   iteration %d, H %.4f, %s" % (s["iteration"], s["H"] or 0, "at rest" if s["converged"] else "moving"))
+for c in s["cameras"]:
+    print("   %-5s %-7s half-angle %5.2f deg, cell mass %.3f" % (c["id"], c["status"], c["half_angle_deg"] or 0, c["cell_mass"]))'
+  exit 0
+fi
+echo "== Running; Ctrl-C stops the daemon and the cameras."
+wait $daemon

@@ -18,6 +18,8 @@ packages=(
   python3-numpy
   nodejs
   wrk
+  curl
+  chromium
 )
 if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
 missing=()
