@@ -175,9 +175,10 @@ async function maybeRefreshCoverage() {
   const it = state.iteration;
   const rev = state.density_revision;
   try {
-    const width = Math.min(1600, Math.round($("topview").clientWidth * (window.devicePixelRatio || 1)));
-    const blob = await getBlob("/coverage?format=png&width=" + Math.max(100, width));
-    if ($("coverage-toggle").checked) view.setCoverage(await createImageBitmap(blob));
+    const px = Math.round($("topview").clientWidth * (window.devicePixelRatio || 1));
+    const width = Math.max(100, Math.min(1600, px));
+    const blob = await getBlob("/coverage?format=png&width=" + width);
+    if ($("coverage-toggle").checked) view.setCoverage(await createImageBitmap(blob), width);
     coverageIteration = it;
     coverageDensityRevision = rev;
   } catch (e) {

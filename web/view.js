@@ -1,7 +1,8 @@
 // Drawing: the top view of the environment (density, cameras, fields of view) and the chart of
 // H over the iterations, both on <canvas>, redrawn at most once per animation frame.
 
-const PALETTE = ["#1d4ed8", "#c2410c", "#15803d", "#7e22ce", "#be123c", "#0e7490", "#a16207", "#4338ca"];
+// The same colours, in the same order, as the coverage picture (render/), so both agree.
+const PALETTE = ["#dc2828", "#1e64c8", "#28a028", "#ff8c00", "#a03caa", "#00a0a0", "#8c5028", "#e628c8"];
 
 export function cameraColour(index) {
   return PALETTE[index % PALETTE.length];
@@ -106,9 +107,18 @@ export class TopView {
     this.field = null;
     this.redraw();
   }
-  setCoverage(bitmap) {
-    if (this.coverage && this.coverage.close) this.coverage.close();
-    this.coverage = bitmap;
+  // `bitmap` is /coverage?format=png at `width` pixels across the environment: the picture
+  // frames that rectangle with an equal margin left and right (and a caption below), so the
+  // environment is cut out of it by that margin and the environment's aspect.
+  setCoverage(bitmap, width) {
+    if (this.coverage && this.coverage.bitmap.close) this.coverage.bitmap.close();
+    this.coverage = null;
+    if (bitmap) {
+      const margin = Math.max(0, (bitmap.width - width) / 2);
+      const spanX = this.env.max[0] - this.env.min[0] || 1;
+      const height = Math.round(((this.env.max[1] - this.env.min[1]) * width) / spanX);
+      this.coverage = { bitmap, sx: margin, sy: margin, sw: width, sh: Math.min(height, bitmap.height - margin) };
+    }
     this.redraw();
   }
   setMarker(x, y) {
@@ -209,7 +219,8 @@ export class TopView {
 
     if (this.coverage) {
       ctx.globalAlpha = 0.85;
-      ctx.drawImage(this.coverage, ox, oy, plotW, plotH);
+      const c = this.coverage;
+      ctx.drawImage(c.bitmap, c.sx, c.sy, c.sw, c.sh, ox, oy, plotW, plotH);
       ctx.globalAlpha = 1;
     } else {
       if (!this.field) this.field = this.densityField(plotW, plotH);
@@ -309,8 +320,11 @@ export class TopView {
           ctx.beginPath();
           poly.forEach(([x, y], k) => (k ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y))));
           ctx.closePath();
-          ctx.fillStyle = colour + (online ? "33" : "14");
-          ctx.fill();
+          // Over the coverage picture its owner shading already fills the footprints.
+          if (!this.coverage) {
+            ctx.fillStyle = colour + (online ? "33" : "14");
+            ctx.fill();
+          }
           ctx.strokeStyle = colour;
           ctx.lineWidth = 2;
           ctx.setLineDash(online ? [] : [4, 4]);
