@@ -1,0 +1,347 @@
+// The dashboard in a real browser: headless Chromium (playwright-core) opens ptzcovd's
+// dashboard while ptzcovd drives three camsim cameras, and every check is made against the
+// daemon's own API. Everything runs on 127.0.0.1; the page may load nothing else.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, spawnSync } from "node:child_process";
+import { randomBytes } from "node:crypto";
+import fs from "node:fs";
+import net from "node:net";
+import os from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const HERE = path.dirname(fileURLToPath(import.meta.url));
+const SOURCE = process.env.PTZCOV_SOURCE_DIR || path.resolve(HERE, "../..");
+const PTZCOV = process.env.PTZCOV_BIN || path.join(SOURCE, "build/tools/ptzcov/ptzcov");
+const PTZCOVD = process.env.PTZCOVD_BIN || path.join(SOURCE, "build/tools/ptzcovd/ptzcovd");
+const CHROMIUM = process.env.PTZCOV_CHROMIUM || "/usr/bin/chromium";
+const OUTPUT = process.env.PTZCOV_TEST_OUTPUT || os.tmpdir();
+const SCENE = path.join(SOURCE, "config/demo-scene.json");
+const WEB_ROOT = path.join(SOURCE, "web");
+
+// ---- child processes: every one is killed on every way out -------------------------------
+
+const children = new Set();
+const tmpDirs = new Set();
+
+function killAll(signal = "SIGKILL") {
+  for (const child of children) {
+    if (child.exitCode === null && child.signalCode === null) {
+      try {
+        child.kill(signal);
+      } catch {
+        // already gone
+      }
+    }
+  }
+}
+process.on("exit", () => {
+  killAll();
+  for (const dir of tmpDirs) fs.rmSync(dir, { recursive: true, force: true });
+});
+for (const sig of ["SIGINT", "SIGTERM", "SIGHUP"]) {
+  process.on(sig, () => {
+    killAll();
+    process.exit(1);
+  });
+}
+
+// Starts a process and resolves once `ready` matches its output (stdout or stderr).
+function start(name, bin, args, ready, timeoutMs = 20000) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(bin, args, { stdio: ["ignore", "pipe", "pipe"] });
+    children.add(child);
+    child.log = "";
+    let done = false;
+    const timer = setTimeout(() => {
+      if (done) return;
+      done = true;
+      reject(new Error(name + " did not get ready in " + timeoutMs + " ms:\n" + child.log));
+    }, timeoutMs);
+    const onData = (chunk) => {
+      child.log += chunk;
+      if (child.log.length > 200000) child.log = child.log.slice(-100000);
+      const m = ready.exec(child.log);
+      if (m && !done) {
+        done = true;
+        clearTimeout(timer);
+        resolve({ child, match: m });
+      }
+    };
+    child.stdout.on("data", onData);
+    child.stderr.on("data", onData);
+    child.on("error", (e) => {
+      if (done) return;
+      done = true;
+      clearTimeout(timer);
+      reject(new Error(name + ": " + e.message));
+    });
+    child.on("exit", (code, signal) => {
+      children.delete(child);
+      if (done) return;
+      done = true;
+      clearTimeout(timer);
+      reject(new Error(name + " exited early (" + (code ?? signal) + "):\n" + child.log));
+    });
+  });
+}
+
+async function stop(child) {
+  if (!child || child.exitCode !== null || child.signalCode !== null) return;
+  const exited = new Promise((resolve) => child.once("exit", resolve));
+  child.kill("SIGTERM");
+  const timer = setTimeout(() => child.kill("SIGKILL"), 5000);
+  await exited;
+  clearTimeout(timer);
+}
+
+function portFree(port) {
+  return new Promise((resolve) => {
+    const srv = net.createServer();
+    srv.once("error", () => resolve(false));
+    srv.listen(port, "127.0.0.1", () => srv.close(() => resolve(true)));
+  });
+}
+
+async function freePortBase(count) {
+  for (let attempt = 0; attempt < 100; ++attempt) {
+    const base = 20000 + Math.floor(Math.random() * 40000);
+    let ok = true;
+    for (let i = 0; i < count && ok; ++i) ok = await portFree(base + i);
+    if (ok) return base;
+  }
+  throw new Error("no free loopback port range");
+}
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+// Polls `fn` until it returns a truthy value; fails with `what` and the last value otherwise.
+async function until(what, fn, timeoutMs = 20000) {
+  const end = Date.now() + timeoutMs;
+  let last;
+  for (;;) {
+    try {
+      last = await fn();
+      if (last) return last;
+    } catch (e) {
+      last = e;
+    }
+    if (Date.now() > end) assert.fail("timed out waiting for " + what + " (last: " + String(last) + ")");
+    await sleep(200);
+  }
+}
+
+const near = (a, b, tol) => Math.abs(a - b) <= tol;
+
+// ---- the test ------------------------------------------------------------------------------
+
+test("the dashboard shows the live loop and steers it", { timeout: 110000 }, async () => {
+  for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
+    assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
+  }
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-"));
+  tmpDirs.add(tmp);
+  fs.mkdirSync(OUTPUT, { recursive: true });
+  const token = randomBytes(18).toString("hex");
+  let browser = null;
+  try {
+    const base = await freePortBase(3);
+    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config"],
+                              { encoding: "utf8", timeout: 20000 });
+    assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
+    const configFile = path.join(tmp, "ptzcovd.json");
+    fs.writeFileSync(configFile, printed.stdout);
+    const tokenFile = path.join(tmp, "tokens");
+    fs.writeFileSync(tokenFile, "admin " + token + "\n", { mode: 0o600 });
+
+    await start("camsim", PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--bind", "127.0.0.1"],
+                /camsim: ready/);
+    const { child: daemon, match } = await start(
+        "ptzcovd", PTZCOVD,
+        ["--config", configFile, "--state-dir", path.join(tmp, "state"), "--listen", "127.0.0.1:0",
+         "--token-file", tokenFile, "--web-root", WEB_ROOT],
+        /listening on http:\/\/127\.0\.0\.1:(\d+)\//);
+    const origin = "http://127.0.0.1:" + match[1];
+
+    const api = async (method, route, body) => {
+      const r = await fetch(origin + "/api/v1" + route, {
+        method,
+        headers: { Authorization: "Bearer " + token, ...(body ? { "Content-Type": "application/json" } : {}) },
+        body: body ? JSON.stringify(body) : undefined,
+        signal: AbortSignal.timeout(5000),
+      });
+      const text = await r.text();
+      assert.ok(r.ok, method + " " + route + ": " + r.status + " " + text);
+      return text ? JSON.parse(text) : null;
+    };
+
+    browser = await chromium.launch({
+      executablePath: CHROMIUM,
+      headless: true,
+      // As root (CI) Chromium refuses its sandbox; the page is our own, on loopback.
+      args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking"],
+    });
+    const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+    const outside = [];
+    await context.route("**/*", (route) => {
+      const url = route.request().url();
+      if (url.startsWith(origin + "/") || url.startsWith("data:")) return route.continue();
+      outside.push(url);
+      return route.abort();
+    });
+    const page = await context.newPage();
+    const consoleErrors = [];
+    page.on("console", (m) => {
+      if (m.type() === "error") consoleErrors.push(m.text());
+    });
+    page.on("pageerror", (e) => consoleErrors.push("uncaught: " + e.message));
+    const wsUrls = [];
+    page.on("websocket", (ws) => wsUrls.push(ws.url()));
+
+    await page.goto(origin + "/#token=" + token);
+    // The token moved from the address bar into storage.
+    assert.equal(new URL(page.url()).hash, "");
+    assert.equal(await page.evaluate(() => localStorage.getItem("ptzcov.token")), token);
+
+    await until("the stream to connect",
+                async () => (await page.getAttribute("#connection", "data-state")) === "open");
+    assert.ok(wsUrls.some((u) => u.startsWith("ws://127.0.0.1:" + match[1] + "/api/v1/stream")),
+              "WebSocket URLs: " + wsUrls.join(", "));
+
+    // Three cameras, online, in the table; their ids are the config's.
+    const config = await api("GET", "/config");
+    const ids = config.cameras.map((c) => c.id);
+    assert.deepEqual(ids, ["cam1", "cam2", "cam3"]);
+    await until("3 cameras online in the table", async () => {
+      const rows = await page.$$eval("#camera-table tbody tr",
+                                     (trs) => trs.map((tr) => [tr.dataset.id, tr.dataset.status]));
+      return rows.length === 3 && rows.every(([, s]) => s === "online") &&
+             rows.map(([id]) => id).join() === ids.join();
+    });
+    assert.equal(await page.getAttribute("#cameras-online", "data-value"), "3");
+
+    // The iteration counter moves, the chart gets points, and H is the API's.
+    const iterationShown = async () => Number(await page.getAttribute("#iteration", "data-value"));
+    const first = await until("a first iteration", async () => (await iterationShown()) >= 1 && iterationShown(), 30000);
+    await until("the iteration counter to increase", async () => (await iterationShown()) > first, 30000);
+    const points = await until("two points on the H chart", async () => {
+      const n = Number(await page.getAttribute("#hchart", "data-points"));
+      return n >= 2 && n;
+    });
+    assert.ok(points >= 2);
+
+    // Pause: the daemon says paused, the page shows it.
+    await page.click("#btn-pause");
+    await until("state.paused true", async () => (await api("GET", "/state")).paused === true, 10000);
+    await until("the page to show paused", async () => (await page.textContent("#loop-state")) === "paused");
+    assert.equal(await page.isDisabled("#btn-pause"), true);
+    assert.equal(await page.isEnabled("#btn-resume"), true);
+    // Paused, the page shows exactly the daemon's iteration and H.
+    const paused = await api("GET", "/state");
+    await until("the page to settle on the paused iteration",
+                async () => (await iterationShown()) === paused.iteration);
+    const shownH = Number(await page.textContent("#h-value"));
+    assert.ok(near(shownH, paused.H, Math.abs(paused.H) * 1e-5), "H shown " + shownH + " vs API " + paused.H);
+    const table = await page.$$eval("#camera-table tbody tr", (trs) => trs.map((tr) =>
+      [...tr.children].map((td) => td.textContent)));
+    paused.cameras.forEach((c, i) => {
+      assert.ok(near(Number(table[i][2]), c.native.pan, 1e-3), "pan of " + c.id);
+      assert.ok(near(Number(table[i][3]), c.native.tilt, 1e-3), "tilt of " + c.id);
+      assert.ok(near(Number(table[i][4]), c.native.zoom, 1e-3), "zoom of " + c.id);
+      assert.ok(near(Number(table[i][7]), c.cell_mass, 1e-3 + Math.abs(c.cell_mass) * 1e-3), "cell mass of " + c.id);
+    });
+
+    // Step: one more iteration while paused.
+    assert.equal(await page.isEnabled("#btn-step"), true);
+    await page.click("#btn-step");
+    await until("a stepped iteration", async () => (await api("GET", "/state")).iteration === paused.iteration + 1);
+    await until("the page to show it", async () => (await iterationShown()) === paused.iteration + 1);
+    assert.equal((await api("GET", "/state")).paused, true);
+
+    await page.click("#btn-resume");
+    await until("state.paused false", async () => (await api("GET", "/state")).paused === false, 10000);
+    await until("the page to show running", async () => (await page.textContent("#loop-state")) !== "paused");
+
+    // A click on the top view sets the forms' position: 30 % across, 40 % up.
+    const plot = JSON.parse(await page.getAttribute("#topview", "data-plot"));
+    const env = config.environment;
+    const wantX = env.min[0] + 0.3 * (env.max[0] - env.min[0]);
+    const wantY = env.min[1] + 0.4 * (env.max[1] - env.min[1]);
+    await page.click("#topview", { position: { x: plot.ox + 0.3 * plot.w, y: plot.oy + 0.6 * plot.h } });
+    const formX = Number(await page.inputValue("#gaussian-form input[name=x]"));
+    const formY = Number(await page.inputValue("#gaussian-form input[name=y]"));
+    assert.ok(near(formX, wantX, 0.02) && near(formY, wantY, 0.02), "clicked at " + formX + ", " + formY);
+    assert.equal(Number(await page.inputValue("#event-form input[name=x]")), formX);
+
+    // Add a Gaussian through the form: the daemon has it, the list shows it.
+    const before = await api("GET", "/density");
+    await page.fill("#gaussian-form input[name=sigma]", "0.45");
+    await page.fill("#gaussian-form input[name=weight]", "7.5");
+    await page.click("#gaussian-form button[type=submit]");
+    const added = await until("the new Gaussian in GET /density", async () => {
+      const d = await api("GET", "/density");
+      return d.gaussians.find((g) => !before.gaussians.some((b) => b.id === g.id) &&
+                                     near(g.mean[0], formX, 1e-9) && near(g.mean[1], formY, 1e-9) &&
+                                     g.mean[2] === 0 && g.sigma === 0.45 && g.weight === 7.5);
+    });
+    await page.waitForSelector(`#gaussian-table tr[data-id="${added.id}"]`, { timeout: 10000 });
+
+    // Post an event: it is in GET /density with its time to live and counts down on the page.
+    await page.fill("#event-form input[name=ttl_s]", "90");
+    await page.click("#event-form button[type=submit]");
+    const event = await until("the event in GET /density", async () =>
+      (await api("GET", "/density")).events.find((e) => e.ttl_s === 90 && near(e.position[0], formX, 1e-9)));
+    const countdown = await until("its countdown", async () => {
+      const t = await page.textContent(`#event-table tr[data-id="${event.id}"] .countdown`).catch(() => "");
+      const m = /^(\d+) min (\d+) s$|^(\d+) s$/.exec(t || "");
+      return m && (m[3] !== undefined ? Number(m[3]) : Number(m[1]) * 60 + Number(m[2]));
+    });
+    assert.ok(countdown > 60 && countdown <= 90, "countdown " + countdown);
+
+    // The coverage picture comes from the daemon.
+    const png = page.waitForResponse((r) => r.url().includes("/api/v1/coverage?format=png") && r.status() === 200,
+                                     { timeout: 20000 });
+    await page.check("#coverage-toggle");
+    await png;
+    await sleep(500);
+    await page.screenshot({ path: path.join(OUTPUT, "dashboard.png"), fullPage: true });
+    await page.uncheck("#coverage-toggle");
+
+    // Delete the Gaussian from its row.
+    await page.click(`#gaussian-table tr[data-id="${added.id}"] button`);
+    await until("the Gaussian gone from GET /density",
+                async () => !(await api("GET", "/density")).gaussians.some((g) => g.id === added.id));
+    await page.waitForSelector(`#gaussian-table tr[data-id="${added.id}"]`, { state: "detached", timeout: 10000 });
+    await sleep(300);
+    await page.screenshot({ path: path.join(OUTPUT, "dashboard-density.png"), fullPage: true });
+
+    // A phone-sized window still shows the whole dashboard in one column.
+    await page.setViewportSize({ width: 420, height: 900 });
+    await sleep(300);
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(overflow <= 0, "horizontal overflow of " + overflow + " px at 420 px");
+    await page.screenshot({ path: path.join(OUTPUT, "dashboard-narrow.png"), fullPage: true });
+
+    // A bad token is reported as such, and nothing is shown as live.
+    const other = await context.newPage();
+    await other.goto(origin + "/#token=not-a-token");
+    await other.waitForSelector("#banner:not([hidden])", { timeout: 10000 });
+    const banner = await other.textContent("#banner-text");
+    assert.match(banner, /401/);
+    await until("the indicator to say unauthorized",
+                async () => (await other.getAttribute("#connection", "data-state")) === "unauthorized");
+    await other.close();
+
+    assert.deepEqual(consoleErrors, [], "console errors");
+    assert.deepEqual(outside, [], "requests that left the origin");
+    await stop(daemon);
+  } finally {
+    if (browser) await browser.close().catch(() => {});
+    killAll("SIGTERM");
+    await sleep(200);
+    killAll("SIGKILL");
+    fs.rmSync(tmp, { recursive: true, force: true });
+  }
+});
