@@ -158,11 +158,11 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
 
     await start("camsim", PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--bind", "127.0.0.1"],
                 /camsim: ready/);
-    const { child: daemon, match } = await start(
-        "ptzcovd", PTZCOVD,
-        ["--config", configFile, "--state-dir", path.join(tmp, "state"), "--listen", "127.0.0.1:0",
-         "--token-file", tokenFile, "--web-root", WEB_ROOT],
-        /listening on http:\/\/127\.0\.0\.1:(\d+)\//);
+    const daemonArgs = (listen) =>
+      ["--config", configFile, "--state-dir", path.join(tmp, "state"), "--listen", listen,
+       "--token-file", tokenFile, "--web-root", WEB_ROOT];
+    const ready = /listening on http:\/\/127\.0\.0\.1:(\d+)\//;
+    let { child: daemon, match } = await start("ptzcovd", PTZCOVD, daemonArgs("127.0.0.1:0"), ready);
     const origin = "http://127.0.0.1:" + match[1];
 
     const api = async (method, route, body) => {
@@ -193,8 +193,11 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     });
     const page = await context.newPage();
     const consoleErrors = [];
+    let daemonDown = false;  // while it restarts, the browser may log the refused connections
     page.on("console", (m) => {
-      if (m.type() === "error") consoleErrors.push(m.text());
+      if (m.type() !== "error") return;
+      if (daemonDown && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(m.text())) return;
+      consoleErrors.push(m.text());
     });
     page.on("pageerror", (e) => consoleErrors.push("uncaught: " + e.message));
     const wsUrls = [];
@@ -323,6 +326,28 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 0, "horizontal overflow of " + overflow + " px at 420 px");
     await page.screenshot({ path: path.join(OUTPUT, "dashboard-narrow.png"), fullPage: true });
+
+    // The daemon restarts: the indicator shows the outage, the page reconnects by itself and
+    // follows the new process (the accepted event is still there: persisted).
+    await page.setViewportSize({ width: 1400, height: 1000 });
+    const beforeRestart = await iterationShown();
+    daemonDown = true;
+    await stop(daemon);
+    await until("the indicator to show the outage",
+                async () => (await page.getAttribute("#connection", "data-state")) !== "open", 10000);
+    ({ child: daemon } = await start("ptzcovd", PTZCOVD, daemonArgs("127.0.0.1:" + match[1]), ready));
+    await until("the stream to reconnect",
+                async () => (await page.getAttribute("#connection", "data-state")) === "open", 30000);
+    daemonDown = false;
+    // The new process counts from the start again, and the page follows it.
+    await until("the page to show the new process's iteration", async () => {
+      const shown = await iterationShown();
+      const s = await api("GET", "/state");
+      return shown < beforeRestart && Math.abs(shown - s.iteration) <= 1;
+    }, 30000);
+    assert.ok((await api("GET", "/density")).events.some((e) => e.id === event.id), "event kept over the restart");
+    await until("the new process's cameras online in the table", async () =>
+      (await page.$$eval("#camera-table tbody tr[data-status=online]", (trs) => trs.length)) === 3, 30000);
 
     // A bad token is reported as such, and nothing is shown as live.
     const other = await context.newPage();
