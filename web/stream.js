@@ -50,18 +50,22 @@ export class Stream {
     this.indicatorText.textContent = text;
   }
 
-  url() {
+  // The token goes in Sec-WebSocket-Protocol ("bearer.<token>"), which stays out of URLs and
+  // access logs; one with characters a protocol name cannot hold goes as ?token= instead.
+  open() {
     const scheme = window.location.protocol === "https:" ? "wss:" : "ws:";
+    const url = scheme + "//" + window.location.host + API + "/stream";
     const token = getToken();
-    const query = token ? "?token=" + encodeURIComponent(token) : "";
-    return scheme + "//" + window.location.host + API + "/stream" + query;
+    if (!token) return new WebSocket(url);
+    if (/^[A-Za-z0-9!#$%&'*+.^_`|~-]+$/.test(token)) return new WebSocket(url, ["bearer." + token]);
+    return new WebSocket(url + "?token=" + encodeURIComponent(token));
   }
 
   connect() {
     clearInterval(this.countdown);
     this.show("connecting", "connecting…");
     let opened = false;
-    const socket = new WebSocket(this.url());
+    const socket = this.open();
     this.socket = socket;
     socket.onopen = () => {
       opened = true;

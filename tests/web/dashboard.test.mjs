@@ -212,6 +212,8 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
                 async () => (await page.getAttribute("#connection", "data-state")) === "open");
     assert.ok(wsUrls.some((u) => u.startsWith("ws://127.0.0.1:" + match[1] + "/api/v1/stream")),
               "WebSocket URLs: " + wsUrls.join(", "));
+    // The token travels in Sec-WebSocket-Protocol, not in the URL (which servers log).
+    assert.ok(wsUrls.every((u) => !u.includes(token)), "token in a WebSocket URL");
 
     // Three cameras, online, in the table; their ids are the config's.
     const config = await api("GET", "/config");
