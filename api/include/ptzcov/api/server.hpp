@@ -1,0 +1,63 @@
+// Server: ptzcovd's REST and WebSocket API (HTTP/1.1 over Boost.Beast, optional TLS), a thin
+// layer over daemon::Service: it parses requests, checks tokens and limits, calls the Service
+// and serializes what it returns.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "ptzcov/daemon/config.hpp"
+
+namespace ptzcov::daemon {
+class Service;
+}
+
+namespace ptzcov::api {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;                           // 0: an ephemeral port (see Server::port())
+  std::int64_t max_body_bytes = 1 << 20;     // larger bodies: 413
+  std::int64_t max_header_bytes = 16 << 10;  // larger request heads: 431
+  int max_connections = 256;   // beyond it new connections get 503 (TLS: closed) at once
+  double idle_timeout_s = 30;  // a connection idle, or trickling one request, this long is closed
+  std::string tls_certificate, tls_key;  // PEM files; both set: HTTPS/WSS only
+  std::string web_root;                  // static files for non-/api paths; empty: none (404)
+  int threads = 2;                       // I/O threads, and as many for the handlers
+  std::size_t ws_max_queue = 64;         // a WebSocket client with more messages unsent is dropped
+  // SO_SNDBUF of stream connections. Fixed rather than autotuned (up to 4 MiB on Linux) so that a
+  // stalled client holds little kernel memory and reaches ws_max_queue soon; 0: kernel default.
+  int ws_send_buffer_bytes = 256 << 10;
+};
+
+// The installed dashboard, used when the configuration names no web_root.
+inline constexpr const char* kDefaultWebRoot = "/usr/share/ptzcov/web";
+
+// The configuration's "api" section as server options (web_root defaults to kDefaultWebRoot).
+ServerOptions options_from(const daemon::ApiConfig& api);
+
+class Server {
+ public:
+  // `service` must outlive the Server.
+  Server(daemon::Service& service, ServerOptions options);
+  ~Server();  // stop()
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Binds and listens (synchronously), then starts the threads; returns once connections are
+  // accepted. Throws std::runtime_error naming host:port (or the TLS file) on failure, and
+  // std::logic_error when called twice.
+  void start();
+  unsigned short port() const;  // the bound port, valid after start()
+  // Closes the listener and every session (WebSocket subscribers are unsubscribed first), waits
+  // for running handlers, joins the threads. Safe to call twice and before start().
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ptzcov::api

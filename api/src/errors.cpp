@@ -1,0 +1,53 @@
+#include "errors.hpp"
+
+#include <exception>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/daemon/config.hpp"
+#include "ptzcov/daemon/log.hpp"
+#include "ptzcov/daemon/service_error.hpp"
+
+namespace ptzcov::api {
+
+std::string error_body(std::string_view code, std::string_view message, std::string_view field) {
+  const nlohmann::json j = {{"error", {{"code", code}, {"message", message}, {"field", field}}}};
+  // Messages may echo client bytes (an id in the path): never let bad UTF-8 throw here.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+Response error_response(int status, std::string_view code, std::string_view message,
+                        std::string_view field) {
+  return text_response(status, "application/json", error_body(code, message, field));
+}
+
+Response response_for_current_exception(std::string_view context) {
+  try {
+    throw;
+  } catch (const daemon::ServiceError& e) {
+    int status = e.http_status();
+    if (status < 400 || status > 599) {
+      daemon::log_error("api: " + std::string(context) + ": ServiceError with status " +
+                        std::to_string(status) + ": " + e.what());
+      status = 500;
+    }
+    if (status >= 500) daemon::log_warning("api: " + std::string(context) + ": " + e.what());
+    return error_response(status, e.code().empty() ? "error" : e.code(), e.what(), e.field());
+  } catch (const daemon::ConfigError& e) {
+    std::string message;
+    for (const auto& p : e.problems()) {
+      if (!message.empty()) message += "; ";
+      message += p.field.empty() ? p.reason : p.field + ": " + p.reason;
+    }
+    if (message.empty()) message = e.what();
+    const std::string field = e.problems().empty() ? std::string() : e.problems().front().field;
+    return error_response(400, "invalid_config", message, field);
+  } catch (const std::exception& e) {
+    daemon::log_error("api: " + std::string(context) + ": " + e.what());
+  } catch (...) {
+    daemon::log_error("api: " + std::string(context) + ": unknown exception");
+  }
+  return error_response(500, "internal", "internal error; see the ptzcovd log");
+}
+
+}  // namespace ptzcov::api

@@ -1,0 +1,176 @@
+// Server: owns the I/O context, its threads and the handler pool; start() binds synchronously
+// so that a taken port is an exception, not a log line; stop() unwinds in the order that lets
+// every session end cleanly (listener, sessions and subscriptions, handlers, threads).
+#include "ptzcov/api/server.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl/context.hpp>
+#include <boost/asio/thread_pool.hpp>
+
+#include "listener.hpp"
+#include "ptzcov/daemon/log.hpp"
+#include "sessions.hpp"
+
+namespace ptzcov::api {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+// How long stop() lets closed sessions finish their handlers before stopping the context.
+constexpr auto kStopGrace = std::chrono::seconds(3);
+
+std::string where(const ServerOptions& o) {
+  const bool v6 = o.host.find(':') != std::string::npos;
+  return (v6 ? "[" + o.host + "]" : o.host) + ":" + std::to_string(o.port);
+}
+
+void check(const ServerOptions& o) {
+  const auto fail = [](const std::string& why) { throw std::runtime_error("api options: " + why); };
+  if (o.port < 0 || o.port > 65535) fail("port " + std::to_string(o.port) + " out of range");
+  if (o.threads < 1) fail("threads must be at least 1");
+  if (o.max_connections < 1) fail("max_connections must be at least 1");
+  if (o.max_body_bytes < 0) fail("max_body_bytes must not be negative");
+  if (o.max_header_bytes < 256) fail("max_header_bytes must be at least 256");
+  if (!(o.idle_timeout_s > 0)) fail("idle_timeout_s must be positive");
+  if (o.ws_max_queue < 1) fail("ws_max_queue must be at least 1");
+  if (o.ws_send_buffer_bytes < 0) fail("ws_send_buffer_bytes must not be negative");
+  if (o.tls_certificate.empty() != o.tls_key.empty())
+    fail("tls_certificate and tls_key go together");
+}
+
+std::unique_ptr<asio::ssl::context> tls_context(const ServerOptions& o) {
+  if (o.tls_certificate.empty()) return nullptr;
+  auto ctx = std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server);
+  ctx->set_options(asio::ssl::context::default_workarounds | asio::ssl::context::no_sslv2 |
+                   asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 |
+                   asio::ssl::context::no_tlsv1_1 | asio::ssl::context::single_dh_use);
+  try {
+    ctx->use_certificate_chain_file(o.tls_certificate);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("TLS certificate " + o.tls_certificate + ": " + e.code().message());
+  }
+  try {
+    ctx->use_private_key_file(o.tls_key, asio::ssl::context::pem);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("TLS key " + o.tls_key + ": " + e.code().message());
+  }
+  return ctx;
+}
+
+}  // namespace
+
+ServerOptions options_from(const daemon::ApiConfig& api) {
+  ServerOptions o;
+  o.host = api.host;
+  o.port = api.port;
+  o.max_body_bytes = api.max_body_bytes;
+  o.max_header_bytes = api.max_header_bytes;
+  o.max_connections = api.max_connections;
+  o.idle_timeout_s = api.idle_timeout_s;
+  o.tls_certificate = api.tls_certificate;
+  o.tls_key = api.tls_key;
+  o.web_root = api.web_root.empty() ? std::string(kDefaultWebRoot) : api.web_root;
+  return o;
+}
+
+struct Server::Impl {
+  Impl(daemon::Service& s, ServerOptions o)
+      : service(s),
+        options(std::move(o)),
+        ioc(std::max(1, options.threads)),
+        handlers(static_cast<std::size_t>(std::max(1, options.threads))) {}
+
+  daemon::Service& service;
+  ServerOptions options;
+  // Destroyed last (declared first): sessions still owned by its queued handlers go with it.
+  asio::io_context ioc;
+  asio::thread_pool handlers;
+  std::shared_ptr<SharedState> state;
+  std::shared_ptr<Listener> listener;
+  std::vector<std::thread> threads;
+  unsigned short port = 0;
+  bool started = false;
+  bool stopped = false;
+};
+
+Server::Server(daemon::Service& service, ServerOptions options)
+    : impl_(std::make_unique<Impl>(service, std::move(options))) {}
+
+Server::~Server() {
+  try {
+    stop();
+  } catch (...) {
+    daemon::log_error("api: stopping the API server failed");
+  }
+}
+
+void Server::start() {
+  auto& m = *impl_;
+  if (m.started) throw std::logic_error("api::Server::start called twice");
+  check(m.options);
+  if (!m.options.web_root.empty() && !std::filesystem::is_directory(m.options.web_root)) {
+    daemon::log_warning("api: web_root " + m.options.web_root +
+                        " is not a directory: no dashboard");
+  }
+  m.state = std::make_shared<SharedState>(m.service, m.options, tls_context(m.options), m.handlers);
+  try {
+    tcp::resolver resolver(m.ioc);
+    const auto endpoints =
+        resolver.resolve(m.options.host, std::to_string(m.options.port),
+                         tcp::resolver::passive | tcp::resolver::numeric_service);
+    if (endpoints.empty()) throw std::runtime_error("no address");
+    m.listener = std::make_shared<Listener>(m.ioc, endpoints.begin()->endpoint(), m.state);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("cannot listen on " + where(m.options) + ": " + e.code().message());
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot listen on " + where(m.options) + ": " + e.what());
+  }
+  m.port = m.listener->port();
+  m.started = true;
+  m.listener->run();
+  for (int i = 0; i < std::max(1, m.options.threads); ++i) {
+    m.threads.emplace_back([&m] {
+      // A handler that throws is a bug; log it and keep the thread serving.
+      for (;;) {
+        try {
+          m.ioc.run();
+          return;
+        } catch (const std::exception& e) {
+          daemon::log_error("api: " + std::string("I/O thread: ") + e.what());
+        }
+      }
+    });
+  }
+  daemon::log_debug("api: " + std::string("listening on ") +
+                    (m.state->tls ? "https://" : "http://") +
+                    where(ServerOptions{.host = m.options.host, .port = m.port}));
+}
+
+unsigned short Server::port() const {
+  return impl_->port;
+}
+
+void Server::stop() {
+  auto& m = *impl_;
+  if (!m.started || m.stopped) return;
+  m.stopped = true;
+  m.listener->close();
+  m.state->sessions.shutdown_all();  // WebSocket subscriptions end here, synchronously
+  m.handlers.join();
+  if (!m.state->sessions.wait_empty(kStopGrace)) {
+    daemon::log_warning("api: stop: sessions still open after the grace period; stopping anyway");
+  }
+  m.ioc.stop();
+  for (auto& t : m.threads) t.join();
+  m.threads.clear();
+}
+
+}  // namespace ptzcov::api
