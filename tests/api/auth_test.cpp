@@ -10,7 +10,7 @@ namespace {
 
 using nlohmann::json;
 
-TEST(Auth, RolesAreOrdered) {
+TEST(ApiAuth, RolesAreOrdered) {
   Harness h({});
   json density = h.get("/api/v1/density").json();
   density.erase("events");  // GET shows them; PUT replaces base and Gaussians only
@@ -28,7 +28,7 @@ TEST(Auth, RolesAreOrdered) {
   EXPECT_TRUE(put.json().at("cameras").at(0).at("password_set").get<bool>());
 }
 
-TEST(Auth, BearerSchemeIsCaseInsensitive) {
+TEST(ApiAuth, BearerSchemeIsCaseInsensitive) {
   Harness h({});
   EXPECT_EQ(request(h.port(), "GET", "/api/v1/state", {}, {{"Authorization", "bearer " + kViewer}})
                 .status,
@@ -48,7 +48,7 @@ void expect_state_first(WsClient& ws) {
   EXPECT_EQ(m.at("state").at("cameras").size(), 3u);
 }
 
-TEST(Auth, StreamTokenInTheSubprotocol) {
+TEST(ApiAuth, StreamTokenInTheSubprotocol) {
   Harness h({});
   WsClient ws(h.port(), {.protocols = {"bearer." + kViewer}});
   ASSERT_TRUE(ws.open()) << ws.error();
@@ -61,7 +61,7 @@ TEST(Auth, StreamTokenInTheSubprotocol) {
   expect_state_first(named);
 }
 
-TEST(Auth, StreamTokenInTheQuery) {
+TEST(ApiAuth, StreamTokenInTheQuery) {
   Harness h({});
   WsClient ws(h.port(), {.target = "/api/v1/stream?token=" + kOperator});
   ASSERT_TRUE(ws.open()) << ws.error();
@@ -72,7 +72,7 @@ TEST(Auth, StreamTokenInTheQuery) {
   expect_state_first(header);
 }
 
-TEST(Auth, WrongStreamTokensAreRefusedAtTheHandshake) {
+TEST(ApiAuth, WrongStreamTokensAreRefusedAtTheHandshake) {
   Harness h({});
   WsClient none(h.port(), {});
   EXPECT_FALSE(none.open());

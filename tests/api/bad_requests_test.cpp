@@ -57,7 +57,7 @@ json check_error_body(const std::string& body, const std::string& name) {
   return e;
 }
 
-TEST(BadRequests, EachGetsItsErrorAndChangesNothing) {
+TEST(ApiBadRequests, EachGetsItsErrorAndChangesNothing) {
   Harness h({});
   const std::string config_before = h.get("/api/v1/config").body;
   const std::string density_before = h.get("/api/v1/density").body;
@@ -321,7 +321,7 @@ TEST(BadRequests, EachGetsItsErrorAndChangesNothing) {
 
 // The "no tokens configured" refusal says how to configure them, and spares only /health and
 // the static files.
-TEST(BadRequests, WithoutTokensEverythingButHealthIsRefused) {
+TEST(ApiBadRequests, WithoutTokensEverythingButHealthIsRefused) {
   Harness h({.tokens = false});
   for (const auto& [method, target] :
        std::vector<std::pair<std::string, std::string>>{{"GET", "/api/v1/state"},

@@ -13,7 +13,7 @@ Harness::Options quick_idle() {
   return {.server = [](api::ServerOptions& o) { o.idle_timeout_s = 0.5; }};
 }
 
-TEST(Limits, AnIdleConnectionIsClosed) {
+TEST(ApiLimits, AnIdleConnectionIsClosed) {
   Harness h(quick_idle());
   Connection silent(h.port());
   EXPECT_TRUE(silent.closed_within(std::chrono::seconds(20)));
@@ -23,7 +23,7 @@ TEST(Limits, AnIdleConnectionIsClosed) {
   EXPECT_TRUE(used.closed_within(std::chrono::seconds(20)));
 }
 
-TEST(Limits, ATricklingRequestIsClosed) {
+TEST(ApiLimits, ATricklingRequestIsClosed) {
   Harness h(quick_idle());
   Connection c(h.port());
   c.send_raw("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n");
@@ -43,7 +43,7 @@ TEST(Limits, ATricklingRequestIsClosed) {
   EXPECT_EQ(received, "") << "a trickled request must not be answered";
 }
 
-TEST(Limits, ConnectionsBeyondTheCapAreRefused) {
+TEST(ApiLimits, ConnectionsBeyondTheCapAreRefused) {
   Harness h({.server = [](api::ServerOptions& o) { o.max_connections = 3; }});
   std::vector<std::unique_ptr<Connection>> held;
   for (int i = 0; i < 3; ++i) {

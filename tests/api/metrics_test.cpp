@@ -63,7 +63,7 @@ double find(const std::vector<Sample>& samples, const std::string& name,
   return 0.0;
 }
 
-TEST(Metrics, ParseAndCountRequests) {
+TEST(ApiMetrics, ParseAndCountRequests) {
   Harness h({});
   const auto first = h.get("/api/v1/metrics");
   ASSERT_EQ(first.status, 200);

@@ -24,7 +24,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-TEST(OpenApi, IsOpenApi30) {
+TEST(ApiOpenApi, IsOpenApi30) {
   const json& doc = document();
   ASSERT_TRUE(doc.at("openapi").is_string());
   EXPECT_EQ(doc.at("openapi").get<std::string>().rfind("3.0.", 0), 0u);
@@ -32,7 +32,7 @@ TEST(OpenApi, IsOpenApi30) {
   EXPECT_TRUE(doc.at("components").at("securitySchemes").contains("bearer"));
 }
 
-TEST(OpenApi, EveryRouteIsDocumentedWithItsRoleAndBody) {
+TEST(ApiOpenApi, EveryRouteIsDocumentedWithItsRoleAndBody) {
   const json& paths = document().at("paths");
   for (const auto& r : route_table()) {
     SCOPED_TRACE(r.method + " " + r.path);
@@ -61,7 +61,7 @@ TEST(OpenApi, EveryRouteIsDocumentedWithItsRoleAndBody) {
   }
 }
 
-TEST(OpenApi, DocumentsNothingTheRouterLacks) {
+TEST(ApiOpenApi, DocumentsNothingTheRouterLacks) {
   std::set<std::pair<std::string, std::string>> routes;
   for (const auto& r : route_table()) routes.emplace(lower(r.method), r.path);
   EXPECT_EQ(routes.size(), route_table().size()) << "duplicate routes";
@@ -90,11 +90,11 @@ void check_refs(const json& j, const json& doc, const std::string& where) {
   }
 }
 
-TEST(OpenApi, EveryReferenceResolves) {
+TEST(ApiOpenApi, EveryReferenceResolves) {
   check_refs(document(), document(), "");
 }
 
-TEST(OpenApi, TheErrorSchemaIsTheOneTheServerSends) {
+TEST(ApiOpenApi, TheErrorSchemaIsTheOneTheServerSends) {
   const json& error = document().at("components").at("schemas").at("Error");
   const json& inner = error.at("properties").at("error");
   EXPECT_EQ(error.at("required"), json({"error"}));

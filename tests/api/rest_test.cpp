@@ -23,7 +23,7 @@ bool mentions_password(const json& j) {
   return false;
 }
 
-TEST(Rest, HealthNeedsNoTokenAndStateIsTheServicesText) {
+TEST(ApiRest, HealthNeedsNoTokenAndStateIsTheServicesText) {
   Harness h({});
   const auto health = request(h.port(), "GET", "/api/v1/health");
   EXPECT_EQ(health.status, 200);
@@ -38,7 +38,7 @@ TEST(Rest, HealthNeedsNoTokenAndStateIsTheServicesText) {
   EXPECT_EQ(doc.body, std::string(api::openapi_document()));
 }
 
-TEST(Rest, PasswordsAreNeverReturned) {
+TEST(ApiRest, PasswordsAreNeverReturned) {
   Harness h({});
   for (const char* target : {"/api/v1/config", "/api/v1/cameras", "/api/v1/cameras/cam1"}) {
     const auto r = h.get(target);
@@ -49,7 +49,7 @@ TEST(Rest, PasswordsAreNeverReturned) {
   EXPECT_TRUE(h.get("/api/v1/cameras/cam1").json().at("password_set").get<bool>());
 }
 
-TEST(Rest, CameraLifecycle) {
+TEST(ApiRest, CameraLifecycle) {
   Harness h({});
   json cam = h.get("/api/v1/cameras/cam1").json();
   cam.erase("password_set");
@@ -76,7 +76,7 @@ TEST(Rest, CameraLifecycle) {
   EXPECT_EQ(h.get("/api/v1/cameras/cam9").status, 404);
 }
 
-TEST(Rest, DensityGaussiansAndEvents) {
+TEST(ApiRest, DensityGaussiansAndEvents) {
   Harness h({});
   const auto put =
       h.send("PUT", "/api/v1/density",
@@ -102,7 +102,7 @@ TEST(Rest, DensityGaussiansAndEvents) {
   EXPECT_EQ(h.get("/api/v1/density").json().at("events").size(), 1u);
 }
 
-TEST(Rest, ControlAnswersWithThePausedFlag) {
+TEST(ApiRest, ControlAnswersWithThePausedFlag) {
   Harness h({});
   const auto p = h.send("POST", "/api/v1/control/pause", nullptr, kOperator);
   EXPECT_EQ(p.status, 200);
@@ -114,14 +114,14 @@ TEST(Rest, ControlAnswersWithThePausedFlag) {
   EXPECT_EQ(r.json(), json({{"paused", false}}));
 }
 
-TEST(Rest, CoverageBeforeAnyIterationIsUnavailable) {
+TEST(ApiRest, CoverageBeforeAnyIterationIsUnavailable) {
   Harness h({});
   const auto r = h.get("/api/v1/coverage");
   EXPECT_EQ(r.status, 503);
   EXPECT_EQ(r.json().at("error").at("code"), "unavailable");
 }
 
-TEST(Rest, KeepAliveAndConnectionClose) {
+TEST(ApiRest, KeepAliveAndConnectionClose) {
   Harness h({});
   Connection c(h.port());
   for (int i = 0; i < 3; ++i) {
@@ -136,7 +136,7 @@ TEST(Rest, KeepAliveAndConnectionClose) {
   EXPECT_TRUE(c.closed_within(std::chrono::seconds(10)));
 }
 
-TEST(Rest, ExpectContinueGetsAnInterimResponse) {
+TEST(ApiRest, ExpectContinueGetsAnInterimResponse) {
   Harness h({});
   const std::string body = R"({"mean": [1, 1, 0], "sigma": 0.5, "weight": 1})";
   const std::string received = raw_exchange(
@@ -149,7 +149,7 @@ TEST(Rest, ExpectContinueGetsAnInterimResponse) {
   EXPECT_NE(received.find("HTTP/1.1 201 Created\r\n"), std::string::npos) << received;
 }
 
-TEST(Rest, StaticFilesWithTheirTypes) {
+TEST(ApiRest, StaticFilesWithTheirTypes) {
   Harness h({});
   const auto index = request(h.port(), "GET", "/");
   EXPECT_EQ(index.status, 200);
@@ -166,7 +166,7 @@ TEST(Rest, StaticFilesWithTheirTypes) {
   EXPECT_EQ(request(h.port(), "GET", "/%73ub/index.html").body, "<p>sub</p>\n");  // %73 = s
 }
 
-TEST(Rest, WithoutAWebRootTheRootIsA404) {
+TEST(ApiRest, WithoutAWebRootTheRootIsA404) {
   for (const std::string root : {"", "/nonexistent/ptzcov-web"}) {
     Harness h({.server = [root](api::ServerOptions& o) { o.web_root = root; }});
     const auto r = request(h.port(), "GET", "/");
@@ -176,7 +176,7 @@ TEST(Rest, WithoutAWebRootTheRootIsA404) {
   }
 }
 
-TEST(Rest, StartNamesTheAddressItCannotBind) {
+TEST(ApiRest, StartNamesTheAddressItCannotBind) {
   Harness h({});
   api::Server second(h.service(), {.port = h.port()});
   try {

@@ -57,7 +57,7 @@ json big_density(int salt) {
   return {{"base", 1.0}, {"gaussians", g}};
 }
 
-TEST(Stream, EveryClientGetsEveryMessageInOrderAndAStalledOneIsDropped) {
+TEST(ApiStream, EveryClientGetsEveryMessageInOrderAndAStalledOneIsDropped) {
   Harness h({.cameras = true, .paused = true, .server = [](api::ServerOptions& o) {
                o.ws_max_queue = kMaxQueue;
                o.ws_send_buffer_bytes = 16 << 10;  // a stalled socket is full after a few writes
@@ -182,7 +182,7 @@ TEST(Stream, EveryClientGetsEveryMessageInOrderAndAStalledOneIsDropped) {
 }
 
 // With the loop running on camsim, the raster and its picture are served.
-TEST(Stream, CoverageAfterAnIteration) {
+TEST(ApiStream, CoverageAfterAnIteration) {
   Harness h({.cameras = true, .paused = true});
   WsClient ws(h.port(), {.protocols = {"bearer." + kViewer}});
   ASSERT_TRUE(ws.open());
