@@ -31,7 +31,13 @@ Response response_for_current_exception(std::string_view context) {
                         std::to_string(status) + ": " + e.what());
       status = 500;
     }
-    if (status >= 500) daemon::log_warning("api: " + std::string(context) + ": " + e.what());
+    // A 500 is a fault worth a line; a 503 is a state the Service reports (no iteration yet)
+    // or has logged itself (storage), and clients may poll into it.
+    if (status == 500) {
+      daemon::log_warning("api: " + std::string(context) + ": " + e.what());
+    } else if (status > 500) {
+      daemon::log_debug("api: " + std::string(context) + ": " + e.what());
+    }
     return error_response(status, e.code().empty() ? "error" : e.code(), e.what(), e.field());
   } catch (const daemon::ConfigError& e) {
     std::string message;

@@ -212,9 +212,6 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     msg.prepare_payload();
     route_ = res.route;
     status_ = res.status;
-    if (status_ >= 500)
-      daemon::log_warning("api: " + method_ + " " + std::string(route_) + " -> " +
-                          std::to_string(status_));
     lowest().expires_after(state_->write_timeout());
     http::async_write(stream_, msg,
                       beast::bind_front_handler(&HttpSession::on_write, this->shared_from_this()));
