@@ -2,9 +2,12 @@
 // families are typed, the counters move with the requests, and labels stay bounded.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <map>
-#include <regex>
+#include <optional>
 #include <set>
+#include <string_view>
 
 #include "harness.hpp"
 
@@ -16,39 +19,85 @@ struct Sample {
   double value;
 };
 
+bool name_char(char c, bool first, bool colon) {
+  const bool alpha =
+      (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (colon && c == ':');
+  return alpha || (!first && c >= '0' && c <= '9');
+}
+
+// A metric (colon: true) or label name at the front of `s`; consumed. Empty when there is none.
+std::string take_name(std::string_view& s, bool colon) {
+  std::size_t n = 0;
+  while (n < s.size() && name_char(s[n], n == 0, colon)) ++n;
+  std::string out(s.substr(0, n));
+  s.remove_prefix(n);
+  return out;
+}
+
+// `name{label="value",...} value`, the exposition format's sample line (no timestamp).
+std::optional<Sample> parse_sample(std::string_view s) {
+  Sample out;
+  out.name = take_name(s, true);
+  if (out.name.empty()) return std::nullopt;
+  if (!s.empty() && s.front() == '{') {
+    const std::string_view start = s.substr(1);
+    s.remove_prefix(1);
+    for (;;) {
+      if (take_name(s, false).empty() || s.size() < 2 || s[0] != '=' || s[1] != '"')
+        return std::nullopt;
+      s.remove_prefix(2);
+      while (!s.empty() && s.front() != '"')
+        s.remove_prefix(s.front() == '\\' && s.size() > 1 ? 2 : 1);
+      if (s.empty()) return std::nullopt;
+      s.remove_prefix(1);  // the closing quote
+      if (!s.empty() && s.front() == ',') {
+        s.remove_prefix(1);
+        continue;
+      }
+      if (s.empty() || s.front() != '}') return std::nullopt;
+      out.labels = std::string(start.substr(0, start.size() - s.size()));
+      s.remove_prefix(1);
+      break;
+    }
+  }
+  if (s.size() < 2 || s.front() != ' ') return std::nullopt;
+  const std::string v(s.substr(1));
+  if (v == "+Inf") {
+    out.value = HUGE_VAL;
+  } else if (v == "-Inf") {
+    out.value = -HUGE_VAL;
+  } else if (v == "NaN") {
+    out.value = NAN;
+  } else {
+    char* end = nullptr;
+    out.value = std::strtod(v.c_str(), &end);
+    if (v.empty() || end != v.c_str() + v.size()) return std::nullopt;
+  }
+  return out;
+}
+
 // Parses the page, failing the test on any malformed line.
 std::vector<Sample> parse(const std::string& text, std::map<std::string, std::string>& types) {
-  static const std::regex kSample(
-      R"(^([a-zA-Z_:][a-zA-Z0-9_:]*)(\{([a-zA-Z_][a-zA-Z0-9_]*="(\\.|[^"\\])*"(,[a-zA-Z_][a-zA-Z0-9_]*="(\\.|[^"\\])*")*)\})? (\S+)$)");
-  static const std::regex kType(
-      R"(^# TYPE ([a-zA-Z_:][a-zA-Z0-9_:]*) (counter|gauge|histogram|summary|untyped)$)");
-  static const std::regex kHelp(R"(^# HELP [a-zA-Z_:][a-zA-Z0-9_:]* .*$)");
+  static const std::set<std::string> kTypes{"counter", "gauge", "histogram", "summary", "untyped"};
   std::vector<Sample> out;
-  std::size_t start = 0;
   EXPECT_TRUE(!text.empty() && text.back() == '\n');
+  std::size_t start = 0;
   while (start < text.size()) {
     const auto end = text.find('\n', start);
     const std::string line = text.substr(start, end - start);
     start = end == std::string::npos ? text.size() : end + 1;
-    std::smatch m;
-    if (std::regex_match(line, m, kType)) {
-      types[m[1]] = m[2];
-    } else if (std::regex_match(line, kHelp)) {
-    } else if (std::regex_match(line, m, kSample)) {
-      const std::string v = m[7];
-      double value = 0;
-      if (v == "+Inf") {
-        value = HUGE_VAL;
-      } else if (v == "-Inf") {
-        value = -HUGE_VAL;
-      } else if (v == "NaN") {
-        value = NAN;
-      } else {
-        std::size_t used = 0;
-        value = std::stod(v, &used);
-        EXPECT_EQ(used, v.size()) << line;
-      }
-      out.push_back({m[1], m[3], value});
+    if (line.rfind("# TYPE ", 0) == 0) {
+      std::string_view rest = std::string_view(line).substr(7);
+      const std::string name = take_name(rest, true);
+      const bool ok = !name.empty() && rest.size() > 1 && rest.front() == ' ' &&
+                      kTypes.count(std::string(rest.substr(1)));
+      EXPECT_TRUE(ok) << "malformed TYPE line: [" << line << "]";
+      if (ok) types[name] = std::string(rest.substr(1));
+    } else if (line.rfind("# HELP ", 0) == 0) {
+      std::string_view rest = std::string_view(line).substr(7);
+      EXPECT_FALSE(take_name(rest, true).empty()) << line;
+    } else if (auto sample = parse_sample(line)) {
+      out.push_back(std::move(*sample));
     } else {
       ADD_FAILURE() << "malformed line: [" << line << "]";
     }
