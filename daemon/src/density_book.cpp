@@ -128,7 +128,9 @@ bool DensityBook::id_taken(const std::string& id) const {
 
 void DensityBook::replace(const json& doc) {
   require_object(doc, "");
-  reject_unknown(doc, "", {"base", "gaussians"});
+  // "events" is accepted and ignored so that what GET returns can be edited and PUT back:
+  // events are posted and expire on their own, a PUT never replaces them.
+  reject_unknown(doc, "", {"base", "gaussians", "events"});
   DensityBook next = *this;
   next.base_ = number(doc, "", "base", false, 0.0);
   next.gaussians_.clear();

@@ -77,6 +77,21 @@ TEST(DensityBook, RejectsBadDocumentsNamingTheFieldAndChangesNothing) {
   EXPECT_EQ(book.to_json(), before);
 }
 
+TEST(DensityBook, WhatGetReturnsCanBePutBackAndKeepsTheEvents) {
+  DensityBook book;
+  book.add_gaussian(json::parse(R"({"mean": [1,2,3], "sigma": 0.5, "weight": 4})"));
+  book.add_event(json::parse(R"({"position": [3,2,1], "sigma": 0.5, "weight": 6, "ttl_s": 9})"), 5);
+  json doc = book.to_json();
+  doc.erase("next_id");
+  doc["base"] = 2.0;
+  doc["events"] = json::array();  // ignored: a PUT never removes events
+  book.replace(doc);
+  EXPECT_EQ(book.base(), 2.0);
+  EXPECT_EQ(book.gaussians().size(), 1u);
+  EXPECT_EQ(book.gaussians()[0].id, "g1");
+  EXPECT_EQ(book.events().size(), 1u);
+}
+
 TEST(DensityBook, GaussiansAndEventsAddUpAndEventsExpire) {
   DensityBook book;
   book.replace(json::parse(R"({"base": 1})"));

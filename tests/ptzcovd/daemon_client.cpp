@@ -96,9 +96,14 @@ StreamClient::StreamClient(int port, const std::string& token) : impl_(std::make
                               static_cast<unsigned short>(port));
     beast::get_lowest_layer(impl_->ws).expires_after(std::chrono::seconds(10));
     beast::get_lowest_layer(impl_->ws).connect(ep);
+    // The handshake too has a deadline: a test must fail, not hang, when the server is stuck.
+    beast::get_lowest_layer(impl_->ws).expires_after(std::chrono::seconds(20));
+    beast::error_code handshake_ec = net::error::timed_out;
+    impl_->ws.async_handshake("127.0.0.1:" + std::to_string(port), "/api/v1/stream?token=" + token,
+                              [&](beast::error_code ec) { handshake_ec = ec; });
+    impl_->ioc.run();
     beast::get_lowest_layer(impl_->ws).expires_never();
-    impl_->ws.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/stream?token=" + token);
-    connected_ = true;
+    connected_ = !handshake_ec;
   } catch (const std::exception&) {
     connected_ = false;
   }

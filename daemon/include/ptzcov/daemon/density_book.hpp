@@ -33,7 +33,8 @@ class DensityBook {
   explicit DensityBook(const coverage::Density& density);  // ids g1, g2, ...
 
   // The edits throw ServiceError (400 naming the field, 404, 409) and leave the book unchanged.
-  // PUT /density: {"base", "gaussians": [{"mean", "sigma", "weight", "id"?}]}; events kept.
+  // PUT /density: {"base", "gaussians": [{"mean", "sigma", "weight", "id"?}]}; events are kept
+  // (an "events" member, as GET returns it, is ignored).
   void replace(const nlohmann::json& doc);
   const DensityComponent& add_gaussian(const nlohmann::json& doc);
   void remove_gaussian(const std::string& id);
