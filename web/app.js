@@ -67,6 +67,15 @@ function applyState(s) {
   maybeRefreshCoverage();
 }
 
+// The stream delivers states in order, but a GET /state answer can arrive after a newer stream
+// message (a step that ends while the answer is in flight): keep whichever was published last.
+// The stream's own messages always apply, so a restarted daemon (revisions from 1 again) is shown
+// as soon as the stream reconnects.
+function applyFetchedState(s) {
+  if (state && s && Number(s.state_revision) <= Number(state.state_revision)) return;
+  applyState(s);
+}
+
 function native(n) {
   return n ? [fmt(n.pan, 3), fmt(n.tilt, 3), fmt(n.zoom, 3)] : ["–", "–", "–"];
 }
@@ -206,7 +215,7 @@ async function control(action) {
   buttons.forEach((b) => (b.disabled = true));
   try {
     await sendJson("POST", "/control/" + action);
-    applyState(await getJson("/state"));
+    applyFetchedState(await getJson("/state"));
   } catch (e) {
     showError(e, action);
     if (state) applyState(state);
@@ -240,7 +249,7 @@ async function load() {
     clearMessage();
     view.setConfig(config);
     density.set(d);
-    applyState(s);
+    applyFetchedState(s);
   } catch (e) {
     showError(e, "loading");
     if (e instanceof ApiError && (e.status === 401 || e.status === 403)) {

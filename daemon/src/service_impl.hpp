@@ -78,6 +78,7 @@ struct Service::Impl {
   bool paused = false;
   int step_requests = 0;
   bool stopping = false;
+  std::int64_t publications = 0;  // the state_revision of the last published state
 
   mutable std::mutex delivery_mutex;  // publications reach subscribers in order
   mutable std::mutex snapshot_mutex;  // snapshot, subscribers, metrics

@@ -140,6 +140,7 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
     flags.paused = paused;
     flags.config_revision = accepted.config_revision;
     flags.density_revision = accepted.density_revision;
+    flags.state_revision = ++publications;
   }
   auto snap = std::make_shared<Snapshot>();
   snap->state = state_document(config, report, flags);

@@ -64,6 +64,7 @@ json state_document(const DaemonConfig& config, const IterationReport* report,
   doc["iteration_seconds"] = report ? report->seconds : 0.0;
   doc["config_revision"] = flags.config_revision;
   doc["density_revision"] = flags.density_revision;
+  doc["state_revision"] = flags.state_revision;
   json cameras = json::array();
   for (std::size_t i = 0; i < config.cameras.size(); ++i) {
     const CameraConfig& cfg = config.cameras[i];

@@ -57,9 +57,16 @@ TEST(Ptzcovd, ConvergesWhereTheOfflineLawPredicts) {
   ASSERT_EQ(iterations.front()["iteration"], 1) << "the stream missed the first iteration";
   for (std::size_t k = 1; k < iterations.size(); ++k) {
     EXPECT_EQ(iterations[k]["iteration"], iterations[k - 1]["iteration"].get<int>() + 1);
+    EXPECT_GT(iterations[k]["state_revision"].get<std::int64_t>(),
+              iterations[k - 1]["state_revision"].get<std::int64_t>());
     EXPECT_GE(iterations[k]["H"].get<double>(), iterations[k - 1]["H"].get<double>() * (1 - 1e-9));
   }
   EXPECT_GT(iterations.back()["H"].get<double>(), 1.05 * iterations.front()["H"].get<double>());
+  // At rest GET /state is the last published state, not an older one.
+  const auto now = test::http(daemon.port(), "GET", "/api/v1/state");
+  ASSERT_EQ(now.status, 200) << now.body;
+  EXPECT_GE(now.json()["state_revision"].get<std::int64_t>(),
+            iterations.back()["state_revision"].get<std::int64_t>());
 
   const auto config = daemon::load_config_file((dir / "config.json").string());
   std::vector<coverage::Camera> cams;

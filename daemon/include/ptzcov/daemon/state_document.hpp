@@ -15,11 +15,15 @@ struct StateFlags {
   bool paused = false;
   std::int64_t config_revision = 0;
   std::int64_t density_revision = 0;
+  // Counts publications: a client holding states from several paths (stream, GET) keeps the
+  // newest; it restarts with the process.
+  std::int64_t state_revision = 0;
 };
 
 // {"iteration", "H", "converged", "paused", "updated_at", "iteration_seconds",
-//  "config_revision", "density_revision", "cameras": [{"id", "status", "position", "direction",
-//  "half_angle_deg", "native", "target", "cell_mass", "last_error", "io_errors"}]}.
+//  "config_revision", "density_revision", "state_revision", "cameras": [{"id", "status",
+//  "position", "direction", "half_angle_deg", "native", "target", "cell_mass", "last_error",
+//  "io_errors"}]}.
 // Without a report (nothing has run yet) the iteration is 0, H null and cameras "unknown".
 nlohmann::json state_document(const DaemonConfig& config, const IterationReport* report,
                               const StateFlags& flags);
