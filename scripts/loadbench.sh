@@ -10,7 +10,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-30}
 "$root/scripts/install-deps.sh"
 build=${PTZCOV_BUILD_DIR:-$root/build}
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+# The README's build (RelWithDebInfo: -O2 -g), so the figures are those of what users run.
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=${PTZCOV_BUILD_TYPE:-RelWithDebInfo} > /dev/null
 cmake --build "$build" -j 2 --target ptzcov ptzcovd ws_load > /dev/null
 tmp=$(mktemp -d)
 base=$((30000 + RANDOM % 20000))
