@@ -72,8 +72,8 @@ function applyState(s) {
 // The stream's own messages always apply, so a restarted daemon (revisions from 1 again) is shown
 // as soon as the stream reconnects.
 function applyFetchedState(s) {
-  if (state && s && Number(s.state_revision) <= Number(state.state_revision)) return;
-  applyState(s);
+  const stale = state && s && Number(s.state_revision) <= Number(state.state_revision);
+  applyState(stale ? state : s);  // either way the controls are re-enabled from a state
 }
 
 function native(n) {
