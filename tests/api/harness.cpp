@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kScene = std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+const std::string kScene = test::demo_scene_path();
 
 nlohmann::json demo_config(int port_base) {
   const test::Outcome o = test::run(

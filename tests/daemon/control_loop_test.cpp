@@ -16,7 +16,7 @@
 namespace ptzcov {
 namespace {
 
-const std::string kScene = std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+const std::string kScene = test::demo_scene_path();
 
 daemon::DaemonConfig config_for(const test::CamsimProcess& sim) {
   auto config = daemon::parse_config(nlohmann::json::parse(sim.print_config()));

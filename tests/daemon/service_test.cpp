@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-const std::string kScene = std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+const std::string kScene = test::demo_scene_path();
 
 json config_doc(const test::CamsimProcess& sim) {
   json doc = json::parse(sim.print_config());

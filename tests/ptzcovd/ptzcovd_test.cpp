@@ -17,13 +17,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-const std::string kScene = std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+const std::string kScene = test::demo_scene_path();
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = test::scratch_dir("ptzcovd") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test::fresh_scratch_dir("ptzcovd", name);
 }
 
 Eigen::Vector3d vec(const json& j) {

@@ -29,6 +29,17 @@ fs::path scratch_dir(const std::string& name) {
   return dir;
 }
 
+fs::path fresh_scratch_dir(const std::string& area, const std::string& name) {
+  const fs::path dir = scratch_dir(area) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string demo_scene_path() {
+  return std::string(PTZCOV_SOURCE_DIR) + "/config/demo-scene.json";
+}
+
 namespace {
 
 int decode(int status) {

@@ -18,6 +18,12 @@ std::string slurp(const std::filesystem::path& path);
 // parallel processes, so names carry the pid).
 std::filesystem::path scratch_dir(const std::string& name);
 
+// scratch_dir(area) / name, emptied: a test's own state directory, the same on every run.
+std::filesystem::path fresh_scratch_dir(const std::string& area, const std::string& name);
+
+// The source tree's demo scene (config/demo-scene.json): three ceiling cameras, two tags.
+std::string demo_scene_path();
+
 class ChildProcess {
  public:
   // Starts argv[0] (a path) with stdout and stderr both going to `log` (truncated); with
