@@ -9,7 +9,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   export PTZCOV_BUILD_DIR=${PTZCOV_BUILD_DIR:-$root/build-asan}
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-  "$root/scripts/build.sh" -DPTZCOV_SANITIZE=ON -DPTZCOV_BUILD_BENCH=OFF
+  # -O1 -g1 (line tables), as the sanitizers' documentation suggests: reports keep file:line
+  # while the build, which is most of CI's time, compiles about a third faster than -O2 -g.
+  "$root/scripts/build.sh" -DPTZCOV_SANITIZE=ON -DPTZCOV_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 else
   export PTZCOV_BUILD_DIR=${PTZCOV_BUILD_DIR:-$root/build}
   "$root/scripts/build.sh"
