@@ -69,6 +69,13 @@ TEST(ApiStream, EveryClientGetsEveryMessageInOrderAndAStalledOneIsDropped) {
 
   std::atomic<bool> stop{false};
   std::vector<std::unique_ptr<Reader>> readers;
+  // However the test ends, the reader threads are stopped and joined before they are destroyed.
+  const auto join_readers = [&stop, &readers](void*) {
+    stop = true;
+    for (auto& r : readers)
+      if (r->thread.joinable()) r->thread.join();
+  };
+  std::unique_ptr<void, decltype(join_readers)> stop_readers(&stop, join_readers);
   for (int i = 0; i < 5; ++i) {
     auto r = std::make_unique<Reader>();
     r->ws = std::make_unique<WsClient>(h.port(), WsClient::Options{.protocols = {protocol}});
@@ -124,14 +131,16 @@ TEST(ApiStream, EveryClientGetsEveryMessageInOrderAndAStalledOneIsDropped) {
   EXPECT_GE(steps_while_stalled, 2);
   std::printf("stalled client dropped after %d density writes, %d iterations\n", writes,
               steps_while_stalled);
-  const std::int64_t last = last_iteration(*readers.front());
-  // Let the last messages arrive everywhere, then stop reading.
-  const auto count = readers.front()->copy().size();
+  // One more iteration marks the end: the stream is in order, so a client that has it has every
+  // message published before it. (Counting messages would not do: a client that subscribed
+  // earlier may hold one more message from before the others connected.)
+  const std::int64_t last = last_iteration(*readers.front()) + 1;
+  h.service().step();
   ASSERT_TRUE(
-      wait_all([&](Reader& r) { return r.copy().size() >= count; }, std::chrono::seconds(30)));
+      wait_all([&](Reader& r) { return last_iteration(r) == last; }, std::chrono::seconds(60)))
+      << "the final iteration " << last << " did not reach every client";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  stop = true;
-  for (auto& r : readers) r->thread.join();
+  stop_readers.reset();
 
   EXPECT_GE(last - first + 1, kSteps);
   std::vector<std::string> reference;
