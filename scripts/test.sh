@@ -10,7 +10,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   # -O1 -g1 (line tables), as the sanitizers' documentation suggests: reports keep file:line
-  # while the build, which is most of CI's time, compiles about a third faster than -O2 -g.
+  # while the build, most of CI's time, is cheaper (on api/src/websocket_session.cpp, timed
+  # under load: -O1 about 18 % and -g1 about 24 % less than -O2 -g).
   "$root/scripts/build.sh" -DPTZCOV_SANITIZE=ON -DPTZCOV_BUILD_BENCH=OFF \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 else
