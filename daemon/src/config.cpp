@@ -193,9 +193,13 @@ CameraConfig parse_camera(const json& j, const std::string& p,
   });
   problems.check([&] {
     cam.url = string_field(j, "url", p, true);
-    if (cam.url.rfind("http://", 0) != 0 && cam.url.rfind("https://", 0) != 0) {
-      throw ScenarioError(p + ".url", "must be an http:// or https:// URL");
+    // The ONVIF driver has no TLS: an https:// URL would pass here and fail on every connect.
+    if (cam.url.rfind("https://", 0) == 0) {
+      throw ScenarioError(p + ".url",
+                          "https:// is not supported: the ONVIF driver has no TLS to cameras; use "
+                          "the camera's http:// address on the camera network");
     }
+    if (cam.url.rfind("http://", 0) != 0) throw ScenarioError(p + ".url", "must be an http:// URL");
   });
   problems.check([&] { cam.user = string_field(j, "user", p, false); });
   problems.check([&] { cam.password = string_field(j, "password", p, false); });

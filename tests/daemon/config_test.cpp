@@ -115,6 +115,21 @@ TEST(Config, DuplicateIdsAndOutsidePositionsAreRejected) {
   }
 }
 
+// The ONVIF driver speaks plain HTTP only: an https:// camera would pass the check and then be
+// refused on every connect, so the check refuses it, naming the field and why.
+TEST(Config, HttpsCameraUrlIsRefusedByTheCheck) {
+  json c = valid();
+  c["cameras"][1]["url"] = "https://127.0.0.1:9443/onvif/device_service";
+  try {
+    daemon::parse_config(c);
+    FAIL() << "accepted an https:// camera URL the driver cannot use";
+  } catch (const daemon::ConfigError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    EXPECT_EQ(e.problems()[0].field, "cameras[1].url");
+    EXPECT_NE(e.problems()[0].reason.find("TLS"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, TwoDimensionalEnvironmentIsRejected) {
   json c = valid();
   c["environment"] = {{"min", {0, 0}}, {"max", {1, 1}}, {"resolution", {4, 4}}};
