@@ -27,23 +27,18 @@ namespace {
 // How long stop() lets closed sessions finish their handlers before stopping the context.
 constexpr auto kStopGrace = std::chrono::seconds(3);
 
-std::string where(const ServerOptions& o) {
-  const bool v6 = o.host.find(':') != std::string::npos;
-  return (v6 ? "[" + o.host + "]" : o.host) + ":" + std::to_string(o.port);
+std::string where(const std::string& host, int port) {
+  const bool v6 = host.find(':') != std::string::npos;
+  return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
 
 void check(const ServerOptions& o) {
-  const auto fail = [](const std::string& why) { throw std::runtime_error("api options: " + why); };
-  if (o.port < 0 || o.port > 65535) fail("port " + std::to_string(o.port) + " out of range");
-  if (o.threads < 1) fail("threads must be at least 1");
-  if (o.max_connections < 1) fail("max_connections must be at least 1");
-  if (o.max_body_bytes < 0) fail("max_body_bytes must not be negative");
-  if (o.max_header_bytes < 256) fail("max_header_bytes must be at least 256");
-  if (!(o.idle_timeout_s > 0)) fail("idle_timeout_s must be positive");
-  if (o.ws_max_queue < 1) fail("ws_max_queue must be at least 1");
-  if (o.ws_send_buffer_bytes < 0) fail("ws_send_buffer_bytes must not be negative");
-  if (o.tls_certificate.empty() != o.tls_key.empty())
-    fail("tls_certificate and tls_key go together");
+  std::string problems;
+  for (const auto& p : o.problems()) problems += "; " + p.field + ": " + p.reason;
+  if (o.threads < 1) problems += "; threads: must be at least 1";
+  if (o.ws_max_queue < 1) problems += "; ws_max_queue: must be at least 1";
+  if (o.ws_send_buffer_bytes < 0) problems += "; ws_send_buffer_bytes: must not be negative";
+  if (!problems.empty()) throw std::runtime_error("api options: " + problems.substr(2));
 }
 
 std::unique_ptr<asio::ssl::context> tls_context(const ServerOptions& o) {
@@ -69,15 +64,8 @@ std::unique_ptr<asio::ssl::context> tls_context(const ServerOptions& o) {
 
 ServerOptions options_from(const daemon::ApiConfig& api) {
   ServerOptions o;
-  o.host = api.host;
-  o.port = api.port;
-  o.max_body_bytes = api.max_body_bytes;
-  o.max_header_bytes = api.max_header_bytes;
-  o.max_connections = api.max_connections;
-  o.idle_timeout_s = api.idle_timeout_s;
-  o.tls_certificate = api.tls_certificate;
-  o.tls_key = api.tls_key;
-  o.web_root = api.web_root.empty() ? std::string(kDefaultWebRoot) : api.web_root;
+  static_cast<daemon::ApiConfig&>(o) = api;
+  if (o.web_root.empty()) o.web_root = kDefaultWebRoot;
   return o;
 }
 
@@ -129,9 +117,9 @@ void Server::start() {
     if (endpoints.empty()) throw std::runtime_error("no address");
     m.listener = std::make_shared<Listener>(m.ioc, endpoints.begin()->endpoint(), m.state);
   } catch (const boost::system::system_error& e) {
-    throw std::runtime_error("cannot listen on " + where(m.options) + ": " + e.code().message());
+    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " + e.code().message());
   } catch (const std::exception& e) {
-    throw std::runtime_error("cannot listen on " + where(m.options) + ": " + e.what());
+    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " + e.what());
   }
   m.port = m.listener->port();
   m.started = true;
@@ -151,7 +139,7 @@ void Server::start() {
   }
   daemon::log_debug("api: " + std::string("listening on ") +
                     (m.state->tls ? "https://" : "http://") +
-                    where(ServerOptions{.host = m.options.host, .port = m.port}));
+                    where(m.options.host, m.port));
 }
 
 unsigned short Server::port() const {

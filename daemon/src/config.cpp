@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -139,17 +140,19 @@ void parse_listen(const std::string& listen, ApiConfig& api) {
   api.port = port;
 }
 
-ApiConfig parse_api(const json& j) {
+// The section's shape and types; the bounds are ApiConfig's own (ApiConfig::problems()).
+ApiConfig parse_api(const json& j, Problems& problems) {
   const std::string p = "api";
   if (!j.is_object()) throw ScenarioError(p, "expected an object");
   reject_unknown(j, p,
                  {"listen", "max_body_bytes", "max_header_bytes", "max_connections",
                   "idle_timeout_s", "tls", "web_root"});
+  constexpr std::int64_t kAnyInt = std::numeric_limits<std::int32_t>::max();
   ApiConfig a;
   if (j.contains("listen")) parse_listen(string_field(j, "listen", p, true), a);
-  integer_field(j, "max_body_bytes", p, a.max_body_bytes, 1024, std::int64_t{1} << 30);
-  integer_field(j, "max_header_bytes", p, a.max_header_bytes, 1024, std::int64_t{1} << 20);
-  integer_field(j, "max_connections", p, a.max_connections, 1, 100000);
+  integer_field(j, "max_body_bytes", p, a.max_body_bytes, -kAnyInt, kAnyInt);
+  integer_field(j, "max_header_bytes", p, a.max_header_bytes, -kAnyInt, kAnyInt);
+  integer_field(j, "max_connections", p, a.max_connections, -kAnyInt, kAnyInt);
   positive_field(j, "idle_timeout_s", p, a.idle_timeout_s);
   a.web_root = string_field(j, "web_root", p, false);
   if (const auto it = j.find("tls"); it != j.end()) {
@@ -157,13 +160,8 @@ ApiConfig parse_api(const json& j) {
     reject_unknown(*it, "api.tls", {"certificate", "key"});
     a.tls_certificate = string_field(*it, "certificate", "api.tls", true);
     a.tls_key = string_field(*it, "key", "api.tls", true);
-    for (const auto& [field, path] : {std::pair{"api.tls.certificate", a.tls_certificate},
-                                      std::pair{"api.tls.key", a.tls_key}}) {
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(path, ec))
-        throw ScenarioError(field, "no such file: " + path);
-    }
   }
+  for (auto& problem : a.problems()) problems.add(std::move(problem.field), std::move(problem.reason));
   return a;
 }
 
@@ -228,6 +226,34 @@ CameraConfig parse_camera(const json& j, const std::string& p,
 
 }  // namespace
 
+std::vector<ConfigProblem> ApiConfig::problems() const {
+  std::vector<ConfigProblem> out;
+  const auto outside = [](std::int64_t v, std::int64_t lo, std::int64_t hi) {
+    return v < lo || v > hi;
+  };
+  const auto range = [](std::int64_t lo, std::int64_t hi) {
+    return "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  };
+  if (outside(port, 0, 65535)) out.push_back({"api.listen", "port must be in 1..65535"});
+  if (outside(max_body_bytes, kMinBodyBytes, kMaxBodyBytes))
+    out.push_back({"api.max_body_bytes", range(kMinBodyBytes, kMaxBodyBytes)});
+  if (outside(max_header_bytes, kMinHeaderBytes, kMaxHeaderBytes))
+    out.push_back({"api.max_header_bytes", range(kMinHeaderBytes, kMaxHeaderBytes)});
+  if (outside(max_connections, 1, kMaxConnections))
+    out.push_back({"api.max_connections", range(1, kMaxConnections)});
+  if (!(idle_timeout_s > 0.0) || !std::isfinite(idle_timeout_s))
+    out.push_back({"api.idle_timeout_s", "expected a finite number > 0"});
+  if (tls_certificate.empty() != tls_key.empty())
+    out.push_back({"api.tls", "certificate and key go together"});
+  for (const auto& [field, path] : {std::pair{"api.tls.certificate", tls_certificate},
+                                    std::pair{"api.tls.key", tls_key}}) {
+    std::error_code ec;
+    if (!path.empty() && !std::filesystem::is_regular_file(path, ec))
+      out.push_back({field, "no such file: " + path});
+  }
+  return out;
+}
+
 ConfigError::ConfigError(std::vector<ConfigProblem> problems)
     : std::runtime_error(join_problems(problems)), problems_(std::move(problems)) {}
 
@@ -290,7 +316,7 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
   if (const auto it = doc.find("loop"); it != doc.end())
     problems.check([&] { config.loop = parse_loop(*it); });
   if (const auto it = doc.find("api"); it != doc.end())
-    problems.check([&] { config.api = parse_api(*it); });
+    problems.check([&] { config.api = parse_api(*it, problems); });
   if (!problems.empty()) throw ConfigError(std::move(problems.list()));
   return config;
 }

@@ -176,9 +176,26 @@ TEST(ApiRest, WithoutAWebRootTheRootIsA404) {
   }
 }
 
+// The server checks its options with the configuration's own bounds, naming the same fields.
+TEST(ApiRest, StartRefusesOptionsTheConfigurationWouldRefuse) {
+  Harness h({});
+  api::ServerOptions options;
+  options.port = 0;
+  options.max_header_bytes = 100;
+  api::Server server(h.service(), options);
+  try {
+    server.start();
+    FAIL() << "started with max_header_bytes 100";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("api.max_header_bytes"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ApiRest, StartNamesTheAddressItCannotBind) {
   Harness h({});
-  api::Server second(h.service(), {.port = h.port()});
+  api::ServerOptions same_port;
+  same_port.port = h.port();
+  api::Server second(h.service(), same_port);
   try {
     second.start();
     FAIL() << "a second server bound the same port";

@@ -56,9 +56,11 @@ TEST(ApiTls, PlainHttpGetsNoAnswer) {
 
 TEST(ApiTls, AMissingKeyIsNamedAtStart) {
   Harness h({});
-  api::Server tls(h.service(), {.port = 0,
-                                .tls_certificate = (tls_dir() / "cert.pem").string(),
-                                .tls_key = (tls_dir() / "missing-key.pem").string()});
+  api::ServerOptions options;
+  options.port = 0;
+  options.tls_certificate = (tls_dir() / "cert.pem").string();
+  options.tls_key = (tls_dir() / "missing-key.pem").string();
+  api::Server tls(h.service(), options);
   try {
     tls.start();
     FAIL() << "started without its key";

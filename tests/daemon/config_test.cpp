@@ -130,6 +130,29 @@ TEST(Config, HttpsCameraUrlIsRefusedByTheCheck) {
   }
 }
 
+// The api section's bounds are ApiConfig's own: the file check and the server (which extends the
+// struct) refuse the same values with the same field names.
+TEST(Config, ApiBoundsAreTheOptionsOwn) {
+  json c = valid();
+  c["api"] = {{"max_body_bytes", 100}, {"max_connections", 0}, {"idle_timeout_s", 1}};
+  try {
+    daemon::parse_config(c);
+    FAIL() << "accepted api bounds ApiConfig refuses";
+  } catch (const daemon::ConfigError& e) {
+    std::vector<std::string> fields;
+    for (const auto& p : e.problems()) fields.push_back(p.field);
+    EXPECT_EQ(fields, (std::vector<std::string>{"api.max_body_bytes", "api.max_connections"}))
+        << e.what();
+  }
+  daemon::ApiConfig api;
+  EXPECT_TRUE(api.problems().empty());
+  api.max_body_bytes = 100;
+  api.tls_key = "/nonexistent/key.pem";
+  std::vector<std::string> fields;
+  for (const auto& p : api.problems()) fields.push_back(p.field);
+  EXPECT_EQ(fields, (std::vector<std::string>{"api.max_body_bytes", "api.tls", "api.tls.key"}));
+}
+
 TEST(Config, TwoDimensionalEnvironmentIsRejected) {
   json c = valid();
   c["environment"] = {{"min", {0, 0}}, {"max", {1, 1}}, {"resolution", {4, 4}}};

@@ -16,16 +16,10 @@ class Service;
 
 namespace ptzcov::api {
 
-struct ServerOptions {
-  std::string host = "127.0.0.1";
-  int port = 8080;                           // 0: an ephemeral port (see Server::port())
-  std::int64_t max_body_bytes = 1 << 20;     // larger bodies: 413
-  std::int64_t max_header_bytes = 16 << 10;  // larger request heads: 431
-  int max_connections = 256;   // beyond it new connections get 503 (TLS: closed) at once
-  double idle_timeout_s = 30;  // a connection idle, or trickling one request, this long is closed
-  std::string tls_certificate, tls_key;  // PEM files; both set: HTTPS/WSS only
-  std::string web_root;                  // static files for non-/api paths; empty: none (404)
-  int threads = 2;                       // I/O threads, and as many for the handlers
+// The configuration's "api" section (daemon::ApiConfig: the listener, its limits, TLS, and
+// web_root, whose empty value here means no static files: 404), plus what only the server sets.
+struct ServerOptions : daemon::ApiConfig {
+  int threads = 2;                // I/O threads, and as many for the handlers
   std::size_t ws_max_queue = 64;         // a WebSocket client with more messages unsent is dropped
   // SO_SNDBUF of stream connections. Fixed rather than autotuned (up to 4 MiB on Linux) so that a
   // stalled client holds little kernel memory and reaches ws_max_queue soon; 0: kernel default.
@@ -36,6 +30,8 @@ struct ServerOptions {
 inline constexpr const char* kDefaultWebRoot = "/usr/share/ptzcov/web";
 
 // The configuration's "api" section as server options (web_root defaults to kDefaultWebRoot).
+// Port 0 asks for an ephemeral port (see Server::port()); beyond max_connections new connections
+// get 503 (TLS: closed) at once.
 ServerOptions options_from(const daemon::ApiConfig& api);
 
 class Server {

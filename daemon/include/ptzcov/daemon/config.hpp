@@ -36,18 +36,41 @@ struct LoopConfig {
   double rest_poll_s = 2.0;        // at rest, how often the cameras are read back
   double retry_min_s = 1.0;        // backoff for an offline camera, doubling up to retry_max_s
   double retry_max_s = 30.0;
+  // No sign of progress from the loop this long: it is hung (the watchdog stops being fed).
+  // 0 (not configured): derived from the deadlines an iteration can spend (stall_limit_s()).
+  double stall_timeout_s = 0.0;
+
+  double stall_limit_s() const noexcept {
+    return stall_timeout_s > 0.0 ? stall_timeout_s
+                                 : settle_timeout_s + 4.0 * io_timeout_s + kComputeAllowanceS;
+  }
+  static constexpr double kComputeAllowanceS = 30.0;  // the core's share of one iteration
 };
 
+struct ConfigProblem {
+  std::string field;  // JSON path, e.g. "cameras[1].url"
+  std::string reason;
+};
+
+// The configuration's "api" section: the REST/WebSocket listener and its limits. The one
+// definition of these options and of their bounds; api::ServerOptions extends it.
 struct ApiConfig {
   std::string host = "127.0.0.1";
-  int port = 8080;
-  std::int64_t max_body_bytes = 1 << 20;
-  std::int64_t max_header_bytes = 16 << 10;
-  int max_connections = 256;
+  int port = 8080;                           // 0 (not from a file): an ephemeral port
+  std::int64_t max_body_bytes = 1 << 20;     // larger bodies: 413
+  std::int64_t max_header_bytes = 16 << 10;  // larger request heads: 431
+  int max_connections = 256;                 // beyond it new connections are refused at once
   double idle_timeout_s = 30.0;  // a connection idle (or trickling a request) this long is closed
   std::string tls_certificate;   // PEM paths; both or neither
   std::string tls_key;
   std::string web_root;  // the dashboard's files; empty: the installed default
+
+  static constexpr std::int64_t kMinBodyBytes = 1024, kMaxBodyBytes = std::int64_t{1} << 30;
+  static constexpr std::int64_t kMinHeaderBytes = 1024, kMaxHeaderBytes = std::int64_t{1} << 20;
+  static constexpr int kMaxConnections = 100000;
+
+  // Every value out of bounds, as fields of the "api" section ("api.max_body_bytes", ...).
+  std::vector<ConfigProblem> problems() const;
 };
 
 struct DaemonConfig {
@@ -58,11 +81,6 @@ struct DaemonConfig {
   std::vector<CameraConfig> cameras;
   LoopConfig loop;
   ApiConfig api;
-};
-
-struct ConfigProblem {
-  std::string field;  // JSON path, e.g. "cameras[1].url"
-  std::string reason;
 };
 
 class ConfigError : public std::runtime_error {
