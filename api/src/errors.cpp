@@ -21,16 +21,28 @@ Response error_response(int status, std::string_view code, std::string_view mess
   return text_response(status, "application/json", error_body(code, message, field));
 }
 
+int http_status_of(daemon::ErrorKind kind) noexcept {
+  switch (kind) {
+    case daemon::ErrorKind::kInvalid:
+      return 400;
+    case daemon::ErrorKind::kNotFound:
+      return 404;
+    case daemon::ErrorKind::kConflict:
+      return 409;
+    case daemon::ErrorKind::kStorage:
+    case daemon::ErrorKind::kUnavailable:
+      return 503;
+    case daemon::ErrorKind::kRender:
+      return 500;
+  }
+  return 500;
+}
+
 Response response_for_current_exception(std::string_view context) {
   try {
     throw;
   } catch (const daemon::ServiceError& e) {
-    int status = e.http_status();
-    if (status < 400 || status > 599) {
-      daemon::log_error("api: " + std::string(context) + ": ServiceError with status " +
-                        std::to_string(status) + ": " + e.what());
-      status = 500;
-    }
+    const int status = http_status_of(e.kind());
     // A 500 is a fault worth a line; a 503 is a state the Service reports (no iteration yet)
     // or has logged itself (storage), and clients may poll into it.
     if (status == 500) {
@@ -38,7 +50,7 @@ Response response_for_current_exception(std::string_view context) {
     } else if (status > 500) {
       daemon::log_debug("api: " + std::string(context) + ": " + e.what());
     }
-    return error_response(status, e.code().empty() ? "error" : e.code(), e.what(), e.field());
+    return error_response(status, e.code(), e.what(), e.field());
   } catch (const daemon::ConfigError& e) {
     std::string message;
     for (const auto& p : e.problems()) {

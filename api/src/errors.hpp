@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "message.hpp"
+#include "ptzcov/daemon/service_error.hpp"
 
 namespace ptzcov::api {
 
@@ -15,7 +16,10 @@ std::string error_body(std::string_view code, std::string_view message, std::str
 Response error_response(int status, std::string_view code, std::string_view message,
                         std::string_view field = {});
 
-// Called inside a catch block: daemon::ServiceError -> its status, code and field;
+// The one place a Service refusal becomes an HTTP status.
+int http_status_of(daemon::ErrorKind kind) noexcept;
+
+// Called inside a catch block: daemon::ServiceError -> its kind's status, code and field;
 // daemon::ConfigError -> 400 "invalid_config" naming the first problem's field, every problem in
 // the message; anything else -> 500 "internal" (logged, details not sent).
 Response response_for_current_exception(std::string_view context);

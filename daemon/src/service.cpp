@@ -14,54 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kConfigDoc = "config";
-constexpr const char* kDensityDoc = "density";
 constexpr const char* kTokensDoc = "tokens";
-
-// The configuration part of a file document, and its density part.
-json without_density(json doc) {
-  if (doc.is_object()) doc.erase("density");
-  return doc;
-}
-
-// A camera request may echo what GET returned; "password_set" is read-only and dropped.
-json strip_read_only(json camera) {
-  if (camera.is_object()) camera.erase("password_set");
-  return camera;
-}
-
-// Cameras given without a password keep the stored one when they reach the same device.
-void carry_passwords(json& cameras, const json& old_cameras) {
-  if (!cameras.is_array() || !old_cameras.is_array()) return;
-  for (auto& c : cameras) {
-    if (!c.is_object() || c.contains("password") || !c.contains("id")) continue;
-    for (const auto& o : old_cameras) {
-      if (o.value("id", json()) == c["id"] && o.value("url", json()) == c.value("url", json()) &&
-          o.contains("password")) {
-        c["password"] = o["password"];
-      }
-    }
-  }
-}
-
-ServiceError from_config_error(const ConfigError& e, const std::string& strip_prefix) {
-  std::string message;
-  std::string field;
-  for (const auto& p : e.problems()) {
-    std::string f = p.field;
-    if (!strip_prefix.empty() && f.rfind(strip_prefix, 0) == 0) {
-      f = f.substr(strip_prefix.size());
-      if (!f.empty() && f.front() == '.') f.erase(0, 1);
-    }
-    if (field.empty()) field = f;
-    message += (message.empty() ? "" : "; ") + (f.empty() ? std::string() : f + ": ") + p.reason;
-  }
-  return invalid(field, message);
-}
-
-json empty_density() {
-  return {{"base", 0.0}, {"gaussians", json::array()}};
-}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -71,51 +24,41 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-}  // namespace
-
-std::string fingerprint(const json& doc) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (char c : doc.dump()) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
+json shown_density(const DensityBook& book) {
+  json d = book.to_json();
+  d.erase("next_id");
+  return d;
 }
+
+// The service's state at start: the file's, with what the state directory kept.
+AcceptedState initial_state(const json& config_doc, const std::optional<StateStore>& store,
+                            std::int64_t max_cells) {
+  if (!store) return accepted_from_file(config_doc, max_cells);
+  RestoreReport report;
+  AcceptedState a = restore_accepted(*store, config_doc, max_cells, unix_ms_now(), report);
+  for (const auto& [level, text] : report.notes) log(level, text);
+  return a;
+}
+
+std::optional<StateStore> open_store(const std::filesystem::path& dir) {
+  if (dir.empty()) return std::nullopt;
+  return StateStore(dir);
+}
+
+}  // namespace
 
 // ---- Impl: the request side -----------------------------------------------------------------
 
-Accepted Service::Impl::accepted_copy() const {
+AcceptedState Service::Impl::accepted_copy() const {
   std::lock_guard lock(mutex);
   return accepted;
 }
 
-DaemonConfig Service::Impl::validate_config(const json& config_doc,
-                                            const std::string& strip_prefix) const {
-  if (!config_doc.is_object()) throw invalid("", "expected a JSON object");
-  json doc = config_doc;
-  doc["density"] = empty_density();
-  try {
-    return parse_config(doc, options.max_cells);
-  } catch (const ConfigError& e) {
-    throw from_config_error(e, strip_prefix);
-  }
-}
-
-void Service::Impl::save_accepted(const Accepted& a, bool config, bool density) {
+void Service::Impl::save_accepted(const AcceptedState& a, bool config, bool density) {
   if (!store) return;
   try {
-    if (config) {
-      store->save(
-          kConfigDoc,
-          {{"source", a.config_source}, {"revision", a.config_revision}, {"config", a.config_doc}});
-    }
-    if (density) {
-      store->save(kDensityDoc, {{"source", a.density_source},
-                                {"revision", a.density_revision},
-                                {"density", a.density.to_json()}});
-    }
+    if (config) store->save(kConfigDocument, config_record(a));
+    if (density) store->save(kDensityDocument, density_record(a));
     std::lock_guard lock(snapshot_mutex);
     metrics.state_saves += (config ? 1 : 0) + (density ? 1 : 0);
   } catch (const StoreError& e) {
@@ -124,99 +67,44 @@ void Service::Impl::save_accepted(const Accepted& a, bool config, bool density) 
       ++metrics.state_save_errors;
     }
     log_error(std::string("state: ") + e.what());
-    throw ServiceError(503, "storage", std::string("the change could not be saved: ") + e.what());
+    throw ServiceError(ErrorKind::kStorage,
+                       std::string("the change could not be saved: ") + e.what());
   }
 }
 
-void Service::Impl::commit(Accepted next, bool config_changed, bool density_changed) {
+void Service::Impl::commit(AcceptedState next, bool config_changed, bool density_changed) {
   if (config_changed) ++next.config_revision;
   if (density_changed) ++next.density_revision;
   save_accepted(next, config_changed, density_changed);
   // The stream hears of the change at once; the loop applies it at its next iteration.
-  std::vector<json> messages;
+  std::vector<std::shared_ptr<const std::string>> messages;
   if (density_changed) {
-    messages.push_back({{"type", "density"},
-                        {"revision", next.density_revision},
-                        {"density", next.density.to_json()}});
-    messages.back()["density"].erase("next_id");
+    messages.push_back(stream_message(
+        MessageType::kDensity,
+        {{"revision", next.density_revision}, {"density", shown_density(next.density)}}));
   }
   if (config_changed) {
-    json shown = next.config_doc;
-    if (shown.contains("cameras"))
-      for (auto& c : shown["cameras"]) c = redact_camera(c);
-    messages.push_back({{"type", "config"}, {"revision", next.config_revision}, {"config", shown}});
+    messages.push_back(stream_message(MessageType::kConfig, {{"revision", next.config_revision},
+                                                             {"config", next.config.redacted()}}));
   }
   {
     std::lock_guard lock(mutex);
     accepted = std::move(next);
     wake.notify_all();
   }
-  for (const auto& m : messages) broadcast(m);
+  for (auto& m : messages) broadcast(std::move(m));
 }
 
 // ---- construction ---------------------------------------------------------------------------
 
-Service::Service(json config_doc, Options options)
-    : impl_(std::make_unique<Impl>(std::move(options))) {
+Service::Service(json config_doc, Options options) {
+  std::optional<StateStore> store = open_store(options.state_dir);
+  AcceptedState initial = initial_state(config_doc, store, options.max_cells);
+  const ApiConfig api_at_start = parse_config(config_doc, options.max_cells).api;
+  impl_ = std::make_unique<Impl>(std::move(options), std::move(store), std::move(initial));
   Impl& s = *impl_;
-  // The file must be valid on its own: it is what a reload or a stale state falls back to.
-  const DaemonConfig file_config = parse_config(config_doc, s.options.max_cells);
-  s.api_at_start = file_config.api;
-  const json file_part = without_density(config_doc);
-  const json file_density = config_doc.at("density");
-
-  Accepted a;
-  a.config_doc = file_part;
-  a.config = file_config;
-  a.density = DensityBook(file_config.density);
-  a.config_source = fingerprint(file_part);
-  a.density_source = fingerprint(file_density);
-
-  if (!s.options.state_dir.empty()) {
-    s.store.emplace(s.options.state_dir);
-    const auto config_state = s.store->load(kConfigDoc);
-    if (!config_state.problem.empty()) log_warning("state: " + config_state.problem);
-    if (config_state.doc) {
-      const json& d = *config_state.doc;
-      if (d.value("source", std::string()) != a.config_source) {
-        log_warning(
-            "state: the config file changed since the API's changes were saved; the file "
-            "wins");
-      } else {
-        try {
-          a.config = s.validate_config(d.at("config"));
-          a.config_doc = d.at("config");
-          a.config_revision = d.value("revision", std::int64_t{1});
-          log_info("state: configuration restored (revision " + std::to_string(a.config_revision) +
-                   ")");
-        } catch (const std::exception& e) {
-          log_error(std::string("state: the saved configuration is unusable, using the file: ") +
-                    e.what());
-        }
-      }
-    }
-    const auto density_state = s.store->load(kDensityDoc);
-    if (!density_state.problem.empty()) log_warning("state: " + density_state.problem);
-    if (density_state.doc) {
-      const json& d = *density_state.doc;
-      if (d.value("source", std::string()) != a.density_source) {
-        log_warning(
-            "state: the density in the config file changed since the API's changes were "
-            "saved; the file wins");
-      } else {
-        try {
-          a.density = DensityBook::from_json(d.at("density"));
-          a.density_revision = d.value("revision", std::int64_t{1});
-          log_info("state: density restored (revision " + std::to_string(a.density_revision) +
-                   ", " + std::to_string(a.density.gaussians().size()) + " Gaussians, " +
-                   std::to_string(a.density.events().size()) + " events)");
-        } catch (const std::exception& e) {
-          log_error(std::string("state: the saved density is unusable, using the file's: ") +
-                    e.what());
-        }
-      }
-    }
-    a.density.expire(unix_ms_now());
+  s.api_at_start = api_at_start;
+  if (s.store) {
     const auto token_state = s.store->load(kTokensDoc);
     if (!token_state.problem.empty()) log_warning("state: " + token_state.problem);
     if (token_state.doc) {
@@ -233,11 +121,10 @@ Service::Service(json config_doc, Options options)
     tokens_added = s.tokens.add_hashed(e.role, e.sha256_hex) || tokens_added;
   if (tokens_added && s.store) s.store->save(kTokensDoc, s.tokens.to_json());
   // Whatever was chosen is saved, so that the state directory always matches what runs.
-  s.accepted = std::move(a);
   if (s.store) s.save_accepted(s.accepted, true, true);
-  DaemonConfig initial = *s.accepted.config;
-  initial.density = s.accepted.density.effective();
-  s.publish(nullptr, initial, nullptr, "state");
+  DaemonConfig running = s.accepted.config.config();
+  running.density = s.accepted.density.effective();
+  s.publish(nullptr, running, nullptr, Publication::kInitial);
 }
 
 Service::~Service() {
@@ -257,30 +144,23 @@ json Service::state() const {
 }
 
 json Service::config() const {
-  json doc = impl_->accepted_copy().config_doc;
-  if (doc.contains("cameras"))
-    for (auto& c : doc["cameras"]) c = redact_camera(c);
-  return doc;
+  std::lock_guard lock(impl_->mutex);
+  return impl_->accepted.config.redacted();
 }
 
 json Service::cameras() const {
-  json list = json::array();
-  const json doc = impl_->accepted_copy().config_doc;
-  for (const auto& c : doc.value("cameras", json::array())) list.push_back(redact_camera(c));
-  return {{"cameras", list}};
+  std::lock_guard lock(impl_->mutex);
+  return impl_->accepted.config.redacted_cameras();
 }
 
 json Service::camera(const std::string& id) const {
-  const json doc = impl_->accepted_copy().config_doc;
-  for (const auto& c : doc.value("cameras", json::array()))
-    if (c.value("id", std::string()) == id) return redact_camera(c);
-  throw not_found("no camera with id \"" + id + "\"");
+  std::lock_guard lock(impl_->mutex);
+  return impl_->accepted.config.redacted_camera(id);
 }
 
 json Service::density() const {
-  json d = impl_->accepted_copy().density.to_json();
-  d.erase("next_id");
-  return d;
+  std::lock_guard lock(impl_->mutex);
+  return shown_density(impl_->accepted.density);
 }
 
 json Service::coverage() const {
@@ -290,7 +170,7 @@ json Service::coverage() const {
     snap = impl_->snapshot;
   }
   if (!snap->site || snap->cameras.empty()) {
-    throw ServiceError(503, "unavailable", "no iteration with a camera online has run yet");
+    throw ServiceError(ErrorKind::kUnavailable, "no iteration with a camera online has run yet");
   }
   coverage::Diagram d;
   {
@@ -322,7 +202,7 @@ std::vector<std::uint8_t> Service::coverage_png(int width_px) const {
     snap = impl_->snapshot;
   }
   if (!snap->site || snap->cameras.empty()) {
-    throw ServiceError(503, "unavailable", "no iteration with a camera online has run yet");
+    throw ServiceError(ErrorKind::kUnavailable, "no iteration with a camera online has run yet");
   }
   std::lock_guard lock(impl_->raster_mutex);
   try {
@@ -331,7 +211,7 @@ std::vector<std::uint8_t> Service::coverage_png(int width_px) const {
         {.width_px = width_px,
          .title = "iteration " + std::to_string(snap->state.value("iteration", 0))});
   } catch (const render::RenderError& e) {
-    throw ServiceError(500, "render", e.what());
+    throw ServiceError(ErrorKind::kRender, e.what());
   }
 }
 
@@ -355,131 +235,60 @@ bool Service::has_tokens() const {
 // ---- writes ---------------------------------------------------------------------------------
 
 json Service::put_config(const json& doc) {
-  std::lock_guard w(impl_->write_mutex);
   if (!doc.is_object()) throw invalid("", "expected a JSON object");
-  Accepted next = impl_->accepted_copy();
-  json config_doc = without_density(doc);
-  if (config_doc.contains("cameras") && config_doc["cameras"].is_array()) {
-    for (auto& c : config_doc["cameras"]) c = strip_read_only(c);
-    carry_passwords(config_doc["cameras"], next.config_doc.value("cameras", json::array()));
-  }
-  next.config = impl_->validate_config(config_doc);
-  next.config_doc = std::move(config_doc);
-  bool density_changed = false;
-  if (const auto it = doc.find("density"); it != doc.end()) {
+  const auto density = doc.find("density");
+  impl_->write(true, density != doc.end(), [&](AcceptedState& next) {
+    next.config.replace(doc);
+    if (density == doc.end()) return;
     try {
-      next.density.replace(*it);
+      next.density.replace(*density);
     } catch (const ServiceError& e) {
-      throw ServiceError(e.http_status(), e.code(), e.what(),
+      throw ServiceError(e.kind(), e.what(),
                          e.field().empty() ? "density" : "density." + e.field());
     }
-    density_changed = true;
-  }
-  impl_->commit(std::move(next), true, density_changed);
+  });
   return config();
 }
 
-namespace {
-
-// The configuration document with `camera` at `index` (or appended when index is npos).
-json with_camera(json config_doc, const json& camera, std::size_t index) {
-  json& list = config_doc["cameras"];
-  if (!list.is_array()) list = json::array();
-  if (index == std::string::npos) {
-    list.push_back(camera);
-  } else {
-    list[index] = camera;
-  }
-  return config_doc;
-}
-
-std::size_t camera_index(const json& config_doc, const std::string& id) {
-  const json list = config_doc.value("cameras", json::array());
-  for (std::size_t i = 0; i < list.size(); ++i)
-    if (list[i].value("id", std::string()) == id) return i;
-  return std::string::npos;
-}
-
-}  // namespace
-
 json Service::add_camera(const json& camera) {
-  std::lock_guard w(impl_->write_mutex);
-  if (!camera.is_object()) throw invalid("", "expected a JSON object");
-  Accepted next = impl_->accepted_copy();
-  const json c = strip_read_only(camera);
-  if (c.contains("id") && c["id"].is_string() &&
-      camera_index(next.config_doc, c["id"].get<std::string>()) != std::string::npos) {
-    throw conflict("id", "a camera with id " + c["id"].dump() + " exists");
-  }
-  json doc = with_camera(next.config_doc, c, std::string::npos);
-  const std::string prefix = "cameras[" + std::to_string(doc["cameras"].size() - 1) + "]";
-  next.config = impl_->validate_config(doc, prefix);
-  next.config_doc = std::move(doc);
-  impl_->commit(std::move(next), true, false);
-  return redact_camera(c);
+  json added;
+  impl_->write(true, false, [&](AcceptedState& next) { added = next.config.add_camera(camera); });
+  return added;
 }
 
 json Service::put_camera(const std::string& id, const json& camera) {
-  std::lock_guard w(impl_->write_mutex);
-  if (!camera.is_object()) throw invalid("", "expected a JSON object");
-  Accepted next = impl_->accepted_copy();
-  const std::size_t index = camera_index(next.config_doc, id);
-  if (index == std::string::npos) throw not_found("no camera with id \"" + id + "\"");
-  json c = strip_read_only(camera);
-  if (c.contains("id") && c["id"] != json(id)) {
-    throw invalid("id", "differs from the camera in the path (\"" + id + "\")");
-  }
-  c["id"] = id;
-  json one = json::array({c});
-  carry_passwords(one, json::array({next.config_doc["cameras"][index]}));
-  c = one[0];
-  json doc = with_camera(next.config_doc, c, index);
-  next.config = impl_->validate_config(doc, "cameras[" + std::to_string(index) + "]");
-  next.config_doc = std::move(doc);
-  impl_->commit(std::move(next), true, false);
-  return redact_camera(c);
+  json stored;
+  impl_->write(true, false,
+               [&](AcceptedState& next) { stored = next.config.put_camera(id, camera); });
+  return stored;
 }
 
 void Service::delete_camera(const std::string& id) {
-  std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  const std::size_t index = camera_index(next.config_doc, id);
-  if (index == std::string::npos) throw not_found("no camera with id \"" + id + "\"");
-  json doc = next.config_doc;
-  doc["cameras"].erase(index);
-  next.config = impl_->validate_config(doc);
-  next.config_doc = std::move(doc);
-  impl_->commit(std::move(next), true, false);
+  impl_->write(true, false, [&](AcceptedState& next) { next.config.remove_camera(id); });
 }
 
 json Service::put_density(const json& doc) {
-  std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  next.density.replace(doc);
-  impl_->commit(std::move(next), false, true);
+  impl_->write(false, true, [&](AcceptedState& next) { next.density.replace(doc); });
   return density();
 }
 
 json Service::add_gaussian(const json& gaussian) {
-  std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  const json added = component_to_json(next.density.add_gaussian(gaussian), false);
-  impl_->commit(std::move(next), false, true);
+  json added;
+  impl_->write(false, true, [&](AcceptedState& next) {
+    added = component_to_json(next.density.add_gaussian(gaussian), false);
+  });
   return added;
 }
 
 void Service::delete_gaussian(const std::string& id) {
-  std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  next.density.remove_gaussian(id);
-  impl_->commit(std::move(next), false, true);
+  impl_->write(false, true, [&](AcceptedState& next) { next.density.remove_gaussian(id); });
 }
 
 json Service::add_event(const json& event) {
-  std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  const json added = component_to_json(next.density.add_event(event, unix_ms_now()), true);
-  impl_->commit(std::move(next), false, true);
+  json added;
+  impl_->write(false, true, [&](AcceptedState& next) {
+    added = component_to_json(next.density.add_event(event, unix_ms_now()), true);
+  });
   return added;
 }
 
@@ -514,17 +323,15 @@ void Service::reload() {
     throw ConfigError(std::vector<ConfigProblem>{
         {impl_->options.config_path, std::string("malformed JSON: ") + e.what()}});
   }
-  const DaemonConfig file_config = parse_config(doc, impl_->options.max_cells);
+  AcceptedState file = accepted_from_file(doc, impl_->options.max_cells);
   std::lock_guard w(impl_->write_mutex);
-  Accepted next = impl_->accepted_copy();
-  next.config_doc = without_density(doc);
-  next.config = file_config;
-  next.config_source = fingerprint(next.config_doc);
-  const std::string density_source = fingerprint(doc.at("density"));
-  const bool density_changed = density_source != next.density_source;
+  AcceptedState next = impl_->accepted_copy();
+  next.config = std::move(file.config);
+  next.config_source = std::move(file.config_source);
+  const bool density_changed = file.density_source != next.density_source;
   if (density_changed) {
-    next.density = DensityBook(file_config.density);
-    next.density_source = density_source;
+    next.density = std::move(file.density);
+    next.density_source = std::move(file.density_source);
   }
   impl_->commit(std::move(next), true, density_changed);
   log_info("configuration reloaded from " + impl_->options.config_path +
@@ -541,14 +348,21 @@ std::uint64_t Service::subscribe(Subscriber on_message,
   std::lock_guard lock(impl_->snapshot_mutex);
   const std::uint64_t id = impl_->next_subscriber++;
   impl_->subscribers.emplace(id, std::move(on_message));
-  initial = std::make_shared<const std::string>(
-      json({{"type", "state"}, {"state", impl_->snapshot->state}}).dump());
+  initial = stream_message(MessageType::kState, {{"state", impl_->snapshot->state}});
   return id;
 }
 
 void Service::unsubscribe(std::uint64_t id) {
-  std::lock_guard lock(impl_->snapshot_mutex);
-  impl_->subscribers.erase(id);
+  {
+    std::lock_guard lock(impl_->snapshot_mutex);
+    impl_->subscribers.erase(id);
+  }
+  // A delivery copies its targets under the delivery lock and calls them while holding it: once
+  // this thread has held that lock, no call to the removed callback is in flight or to come.
+  // The delivering thread itself (a callback that unsubscribes) must not wait for itself.
+  if (impl_->delivering_thread.load() != std::this_thread::get_id()) {
+    std::lock_guard order(impl_->delivery_mutex);
+  }
 }
 
 }  // namespace ptzcov::daemon

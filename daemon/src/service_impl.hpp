@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/coverage/engine.hpp"
+#include "ptzcov/daemon/accepted_state.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
 #include "ptzcov/daemon/density_book.hpp"
 #include "ptzcov/daemon/service.hpp"
@@ -22,6 +23,20 @@
 #include "ptzcov/daemon/state_store.hpp"
 
 namespace ptzcov::daemon {
+
+// The stream's message types ({"type": ...}); see Service::subscribe.
+enum class MessageType { kState, kIteration, kControl, kCamera, kDensity, kConfig };
+const char* to_string(MessageType type) noexcept;
+
+// A stream message: {"type": type} with `fields` merged in, serialized once for every client.
+std::shared_ptr<const std::string> stream_message(MessageType type, nlohmann::json fields);
+
+// What a publication of the state announces.
+enum class Publication {
+  kInitial,    // the state before any iteration: installed for readers, not streamed
+  kIteration,  // after an iteration: camera status changes, then an "iteration" message
+  kControl,    // pause/resume took effect: a "control" message with "paused"
+};
 
 // What readers see: immutable once published.
 struct Snapshot {
@@ -33,29 +48,27 @@ struct Snapshot {
   std::vector<std::string> camera_ids;
 };
 
-// The accepted configuration: what the API changed, as persisted.
-struct Accepted {
-  nlohmann::json config_doc;           // with passwords, without "density"
-  std::optional<DaemonConfig> config;  // parsed from config_doc (always set); density unused
-  DensityBook density;
-  std::string config_source;   // fingerprint of the file's configuration it derives from
-  std::string density_source;  // ... and of the file's density
-  std::int64_t config_revision = 1;
-  std::int64_t density_revision = 1;
-};
-
 struct Service::Impl {
-  explicit Impl(Options o) : options(std::move(o)), raster_engine({.threads = 1}) {}
+  Impl(Options o, std::optional<StateStore> state_store, AcceptedState initial)
+      : options(std::move(o)),
+        store(std::move(state_store)),
+        accepted(std::move(initial)),
+        raster_engine({.threads = 1}) {}
 
   // ---- request side (service.cpp) ----
-  Accepted accepted_copy() const;
-  // Validates a configuration document (without density) into a DaemonConfig; throws
-  // ServiceError naming the field (with `strip_prefix` removed, for single-camera requests).
-  DaemonConfig validate_config(const nlohmann::json& config_doc,
-                               const std::string& strip_prefix = {}) const;
-  // Saves and installs; throws ServiceError 503 when the state cannot be made durable.
-  void commit(Accepted next, bool config_changed, bool density_changed);
-  void save_accepted(const Accepted& a, bool config, bool density);
+  AcceptedState accepted_copy() const;
+  // Saves and installs; throws ServiceError kStorage when the state cannot be made durable.
+  void commit(AcceptedState next, bool config_changed, bool density_changed);
+  void save_accepted(const AcceptedState& a, bool config, bool density);
+  // A write: `edit` changes a copy of the accepted state (throwing ServiceError to refuse), which
+  // is then committed. One writer at a time.
+  template <class Edit>
+  void write(bool config_changed, bool density_changed, Edit&& edit) {
+    std::lock_guard w(write_mutex);
+    AcceptedState next = accepted_copy();
+    edit(next);
+    commit(std::move(next), config_changed, density_changed);
+  }
 
   // ---- loop side (service_loop.cpp) ----
   void run(std::int64_t seen_config_revision, std::int64_t seen_density_revision);
@@ -63,25 +76,38 @@ struct Service::Impl {
   // Installs the state built from `report` (null: nothing has run) as the snapshot and sends
   // the stream its messages: camera status changes, then {"type": kind, "state"}.
   void publish(const IterationReport* report, const DaemonConfig& config, const ControlLoop* loop,
-               const char* kind);
-  void broadcast(const nlohmann::json& message);
+               Publication kind);
+  void broadcast(std::shared_ptr<const std::string> message);
+  // Calls every target with every message, in order; the caller holds delivery_mutex.
+  void call_subscribers(const std::vector<Subscriber>& targets,
+                        const std::vector<std::shared_ptr<const std::string>>& messages);
 
   Options options;
   std::optional<StateStore> store;
   ApiConfig api_at_start;
 
+  // Lock order: a thread holding one of these mutexes takes only those below it,
+  //   write_mutex > delivery_mutex > mutex > snapshot_mutex > raster_mutex,
+  // and calls subscribers only under delivery_mutex with nothing below it held. ThreadSanitizer's
+  // lock-order check holds the code to it in CI.
+  // - A writer: write_mutex, then mutex (copy, install), then delivery_mutex > snapshot_mutex
+  //   (broadcast), each released before the next but write_mutex.
+  // - The loop: mutex for its decisions, released before it iterates or publishes; publishing
+  //   takes delivery_mutex > snapshot_mutex.
+  // - Readers: one of mutex, snapshot_mutex or raster_mutex alone.
   mutable std::mutex write_mutex;  // one writer at a time: validate, save, install
   mutable std::mutex mutex;        // accepted, control flags
   std::condition_variable wake;
-  Accepted accepted;
+  AcceptedState accepted;
   TokenStore tokens;
   bool paused = false;
   int step_requests = 0;
   bool stopping = false;
   std::int64_t publications = 0;  // the state_revision of the last published state
 
-  mutable std::mutex delivery_mutex;  // publications reach subscribers in order
-  mutable std::mutex snapshot_mutex;  // snapshot, subscribers, metrics
+  mutable std::mutex delivery_mutex;                 // publications reach subscribers in order
+  std::atomic<std::thread::id> delivering_thread{};  // the one calling subscribers, if any
+  mutable std::mutex snapshot_mutex;                 // snapshot, subscribers, metrics
   std::shared_ptr<const Snapshot> snapshot;
   std::map<std::uint64_t, Subscriber> subscribers;
   std::uint64_t next_subscriber = 1;
@@ -94,7 +120,5 @@ struct Service::Impl {
   mutable std::mutex raster_mutex;
   mutable coverage::Engine raster_engine;
 };
-
-std::string fingerprint(const nlohmann::json& doc);
 
 }  // namespace ptzcov::daemon

@@ -25,7 +25,7 @@ void Service::start() {
   {
     std::lock_guard lock(s.mutex);
     s.stopping = false;
-    config = s.accepted.config;
+    config = s.accepted.config.config();
     config->density = s.accepted.density.effective();
     config_revision = s.accepted.config_revision;
     density_revision = s.accepted.density_revision;
@@ -48,7 +48,7 @@ void Service::stop() {
 
 void Service::Impl::expire_events() {
   std::lock_guard w(write_mutex);
-  Accepted next = accepted_copy();
+  AcceptedState next = accepted_copy();
   if (!next.density.expire(unix_ms_now())) return;
   try {
     commit(std::move(next), false, true);
@@ -75,7 +75,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
       if (paused != published_paused) {
         published_paused = paused;
         lock.unlock();
-        publish(last ? &*last : nullptr, loop->config(), loop.get(), "control");
+        publish(last ? &*last : nullptr, loop->config(), loop.get(), Publication::kControl);
         continue;
       }
       config_changed = accepted.config_revision != seen_config;
@@ -101,7 +101,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
         continue;
       }
       if (config_changed || density_changed) {
-        config = accepted.config;
+        config = accepted.config.config();
         config->density = accepted.density.effective();
         seen_config = accepted.config_revision;
         seen_density = accepted.density_revision;
@@ -117,7 +117,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
       }
       IterationReport report = loop->step();
       last = std::move(report);
-      publish(&*last, loop->config(), loop.get(), "iteration");
+      publish(&*last, loop->config(), loop.get(), Publication::kIteration);
       const LoopConfig& lc = loop->config().loop;
       at_rest = last->converged || last->model_cameras.empty();
       next_due = SteadyClock::now() + seconds(last->model_cameras.empty()
@@ -133,7 +133,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
 }
 
 void Service::Impl::publish(const IterationReport* report, const DaemonConfig& config,
-                            const ControlLoop* control_loop, const char* kind) {
+                            const ControlLoop* control_loop, Publication kind) {
   StateFlags flags;
   {
     std::lock_guard lock(mutex);
@@ -151,9 +151,8 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
     snap->cameras = report->model_cameras;
     snap->camera_ids = report->model_camera_ids;
   }
-  const std::string k = kind;
   std::vector<std::shared_ptr<const std::string>> messages;
-  if (report && k == "iteration") {
+  if (report && kind == Publication::kIteration) {
     last_online.resize(report->cameras.size(), false);
     for (std::size_t i = 0; i < report->cameras.size(); ++i) {
       const CameraReport& c = report->cameras[i];
@@ -166,18 +165,17 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
         log_warning("camera " + c.id + " offline: " + c.last_error);
       }
       messages.push_back(
-          std::make_shared<const std::string>(json({{"type", "camera"},
-                                                    {"id", c.id},
-                                                    {"status", c.online ? "online" : "offline"},
-                                                    {"error", c.last_error},
-                                                    {"iteration", report->iteration}})
-                                                  .dump()));
+          stream_message(MessageType::kCamera, {{"id", c.id},
+                                                {"status", c.online ? "online" : "offline"},
+                                                {"error", c.last_error},
+                                                {"iteration", report->iteration}}));
     }
   }
-  if (k != "state") {
-    json m = {{"type", k}, {"state", snap->state}};
-    if (k == "control") m["paused"] = flags.paused;
-    messages.push_back(std::make_shared<const std::string>(m.dump()));
+  if (kind == Publication::kIteration) {
+    messages.push_back(stream_message(MessageType::kIteration, {{"state", snap->state}}));
+  } else if (kind == Publication::kControl) {
+    messages.push_back(
+        stream_message(MessageType::kControl, {{"state", snap->state}, {"paused", flags.paused}}));
   }
 
   std::lock_guard order(delivery_mutex);
@@ -196,7 +194,7 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
       std::int64_t errors = 0;
       for (const auto& c : report->cameras) errors += c.io_errors;
       metrics.camera_io_errors = std::max(metrics.camera_io_errors, errors);
-      if (k == "iteration") {
+      if (kind == Publication::kIteration) {
         metrics.last_iteration_seconds = report->seconds;
         metrics.compute_seconds_total += report->compute_seconds;
       }
@@ -206,19 +204,50 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
     metrics.paused = flags.paused;
     for (const auto& [id, s] : subscribers) targets.push_back(s);
   }
-  for (const auto& m : messages)
-    for (const auto& s : targets) s(m);
+  call_subscribers(targets, messages);
 }
 
-void Service::Impl::broadcast(const json& message) {
-  const auto text = std::make_shared<const std::string>(message.dump());
+void Service::Impl::broadcast(std::shared_ptr<const std::string> text) {
   std::lock_guard order(delivery_mutex);
   std::vector<Subscriber> targets;
   {
     std::lock_guard lock(snapshot_mutex);
     for (const auto& [id, s] : subscribers) targets.push_back(s);
   }
-  for (const auto& s : targets) s(text);
+  call_subscribers(targets, {std::move(text)});
+}
+
+const char* to_string(MessageType type) noexcept {
+  switch (type) {
+    case MessageType::kState:
+      return "state";
+    case MessageType::kIteration:
+      return "iteration";
+    case MessageType::kControl:
+      return "control";
+    case MessageType::kCamera:
+      return "camera";
+    case MessageType::kDensity:
+      return "density";
+    case MessageType::kConfig:
+      return "config";
+  }
+  return "state";
+}
+
+std::shared_ptr<const std::string> stream_message(MessageType type, json fields) {
+  json message = {{"type", to_string(type)}};
+  message.update(fields);
+  return std::make_shared<const std::string>(message.dump());
+}
+
+void Service::Impl::call_subscribers(
+    const std::vector<Subscriber>& targets,
+    const std::vector<std::shared_ptr<const std::string>>& messages) {
+  delivering_thread.store(std::this_thread::get_id());
+  for (const auto& m : messages)
+    for (const auto& s : targets) s(m);
+  delivering_thread.store(std::thread::id());
 }
 
 }  // namespace ptzcov::daemon

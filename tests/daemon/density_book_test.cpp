@@ -15,7 +15,7 @@ std::string field_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const ServiceError& e) {
-    return e.field() + " (" + std::to_string(e.http_status()) + ")";
+    return e.field() + " (" + e.code() + ")";
   }
   return "(accepted)";
 }
@@ -38,24 +38,25 @@ TEST(DensityBook, RejectsBadDocumentsNamingTheFieldAndChangesNothing) {
       json::parse(R"({"base": 1, "gaussians": [{"mean": [1,1,1], "sigma": 1, "weight": 2}]})"));
   const json before = book.to_json();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {R"([])", " (400)"},
-      {R"({"base": -1})", "base (400)"},
-      {R"({"base": "1"})", "base (400)"},
-      {R"({"base": 1, "extra": 2})", "extra (400)"},
-      {R"({"gaussians": {}})", "gaussians (400)"},
-      {R"({"gaussians": [{"mean": [1,1], "sigma": 1, "weight": 1}]})", "gaussians[0].mean (400)"},
+      {R"([])", " (invalid)"},
+      {R"({"base": -1})", "base (invalid)"},
+      {R"({"base": "1"})", "base (invalid)"},
+      {R"({"base": 1, "extra": 2})", "extra (invalid)"},
+      {R"({"gaussians": {}})", "gaussians (invalid)"},
+      {R"({"gaussians": [{"mean": [1,1], "sigma": 1, "weight": 1}]})",
+       "gaussians[0].mean (invalid)"},
       {R"({"gaussians": [{"mean": [1,"x",1], "sigma": 1, "weight": 1}]})",
-       "gaussians[0].mean[1] (400)"},
+       "gaussians[0].mean[1] (invalid)"},
       {R"({"gaussians": [{"mean": [1,1,1], "sigma": 0, "weight": 1}]})",
-       "gaussians[0].sigma (400)"},
+       "gaussians[0].sigma (invalid)"},
       {R"({"gaussians": [{"mean": [1,1,1], "sigma": true, "weight": 1}]})",
-       "gaussians[0].sigma (400)"},
-      {R"({"gaussians": [{"mean": [1,1,1], "sigma": 1}]})", "gaussians[0].weight (400)"},
+       "gaussians[0].sigma (invalid)"},
+      {R"({"gaussians": [{"mean": [1,1,1], "sigma": 1}]})", "gaussians[0].weight (invalid)"},
       {R"({"gaussians": [{"mean": [1,1,1], "sigma": 1, "weight": 1, "id": "a b"}]})",
-       "gaussians[0].id (400)"},
+       "gaussians[0].id (invalid)"},
       {R"({"gaussians": [{"mean": [1,1,1], "sigma": 1, "weight": 1, "id": "x"},
                          {"mean": [1,1,1], "sigma": 1, "weight": 1, "id": "x"}]})",
-       "gaussians[1].id (409)"},
+       "gaussians[1].id (conflict)"},
   };
   for (const auto& [doc, field] : cases) {
     EXPECT_EQ(field_of([&] { book.replace(json::parse(doc)); }), field) << doc;
@@ -66,14 +67,14 @@ TEST(DensityBook, RejectsBadDocumentsNamingTheFieldAndChangesNothing) {
       "weight": 1, "ttl_s": -1})"),
                              0);
             }),
-            "ttl_s (400)");
+            "ttl_s (invalid)");
   EXPECT_EQ(field_of([&] {
               book.add_event(json::parse(R"({"position": [1,1,1], "sigma": 1,
       "weight": 1})"),
                              0);
             }),
-            "ttl_s (400)");
-  EXPECT_EQ(field_of([&] { book.remove_gaussian("nope"); }), " (404)");
+            "ttl_s (invalid)");
+  EXPECT_EQ(field_of([&] { book.remove_gaussian("nope"); }), " (not_found)");
   EXPECT_EQ(book.to_json(), before);
 }
 

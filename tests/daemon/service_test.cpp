@@ -189,31 +189,31 @@ TEST_F(ServiceTest, RejectedWritesChangeNothing) {
     try {
       f();
     } catch (const daemon::ServiceError& e) {
-      return std::to_string(e.http_status()) + " " + e.field();
+      return std::string(e.code()) + " " + e.field();
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(refused([&] { service.put_density(json::parse(R"({"base": -2})")); }), "400 base");
+  EXPECT_EQ(refused([&] { service.put_density(json::parse(R"({"base": -2})")); }), "invalid base");
   EXPECT_EQ(refused([&] {
               service.add_gaussian(json::parse(R"({"mean": [1, 2], "sigma": 1, "weight": 1})"));
             }),
-            "400 mean");
-  EXPECT_EQ(refused([&] { service.delete_gaussian("g99"); }), "404 ");
-  EXPECT_EQ(refused([&] { service.delete_camera("nope"); }), "404 ");
+            "invalid mean");
+  EXPECT_EQ(refused([&] { service.delete_gaussian("g99"); }), "not_found ");
+  EXPECT_EQ(refused([&] { service.delete_camera("nope"); }), "not_found ");
   json cam = service.camera("cam1");
-  EXPECT_EQ(refused([&] { service.add_camera(cam); }), "409 id");
+  EXPECT_EQ(refused([&] { service.add_camera(cam); }), "conflict id");
   cam["id"] = "cam9";
   cam["position"] = {99, 0, 0};
-  EXPECT_EQ(refused([&] { service.add_camera(cam); }), "400 position");
+  EXPECT_EQ(refused([&] { service.add_camera(cam); }), "invalid position");
   cam["position"] = {1, 1, 1};
   cam["calibration"]["zoom"]["table"] = json::array();
-  EXPECT_EQ(refused([&] { service.add_camera(cam); }).rfind("400 calibration.zoom", 0), 0u);
+  EXPECT_EQ(refused([&] { service.add_camera(cam); }).rfind("invalid calibration.zoom", 0), 0u);
   json bad = service.config();
   bad["model"]["R"] = "far";
-  EXPECT_EQ(refused([&] { service.put_config(bad); }), "400 model.R");
+  EXPECT_EQ(refused([&] { service.put_config(bad); }), "invalid model.R");
   bad = service.config();
   bad["density"] = {{"base", 1}, {"gaussians", {{{"mean", {1, 1}}, {"sigma", 1}, {"weight", 1}}}}};
-  EXPECT_EQ(refused([&] { service.put_config(bad); }), "400 density.gaussians[0].mean");
+  EXPECT_EQ(refused([&] { service.put_config(bad); }), "invalid density.gaussians[0].mean");
   EXPECT_EQ(files_in(state), files);
   EXPECT_EQ(service.config(), config);
   EXPECT_EQ(service.density(), density);

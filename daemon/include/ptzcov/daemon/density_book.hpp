@@ -32,7 +32,8 @@ class DensityBook {
   DensityBook() = default;
   explicit DensityBook(const coverage::Density& density);  // ids g1, g2, ...
 
-  // The edits throw ServiceError (400 naming the field, 404, 409) and leave the book unchanged.
+  // The edits throw ServiceError (invalid naming the field, not_found, conflict) and leave the
+  // book unchanged.
   // PUT /density: {"base", "gaussians": [{"mean", "sigma", "weight", "id"?}]}; events are kept
   // (an "events" member, as GET returns it, is ignored).
   void replace(const nlohmann::json& doc);

@@ -70,7 +70,7 @@ class Service {
   // (that is /density).
   nlohmann::json config() const;
   nlohmann::json cameras() const;                      // GET /cameras: {"cameras": [...]}
-  nlohmann::json camera(const std::string& id) const;  // throws ServiceError 404
+  nlohmann::json camera(const std::string& id) const;  // throws ServiceError kNotFound
   // GET /density: {"base", "gaussians": [{"id", "mean", "sigma", "weight"}],
   //                "events": [{"id", "mean", "sigma", "weight", "ttl_s", "expires_at"}]}
   nlohmann::json density() const;
@@ -78,7 +78,7 @@ class Service {
   // {"resolution": [nx, ny, nz], "min", "max", "camera_ids", "owner": [...], "quality": [...]}
   // cell index = ix + nx * (iy + ny * iz); owner -1 where no camera sees the cell.
   nlohmann::json coverage() const;
-  std::vector<std::uint8_t> coverage_png(int width_px) const;  // throws ServiceError 400/503
+  std::vector<std::uint8_t> coverage_png(int width_px) const;  // throws kInvalid / kUnavailable
   ServiceMetrics metrics() const;
   ApiConfig api_config() const;  // as accepted at start (listener changes apply at restart)
   std::optional<Role> authenticate(std::string_view bearer_token) const;
@@ -115,7 +115,9 @@ class Service {
   // "status", "error", "iteration"} when a camera goes online or offline, {"type": "density",
   // "density": {...}} and {"type": "config", "config": {...}} when those change. The callback runs
   // on the loop's thread (or a writer's) and must not block: queue the message and return. It
-  // may be called until unsubscribe() returns, so whatever it touches must outlive that.
+  // may be called until unsubscribe() returns, so whatever it touches must outlive that; for
+  // that unsubscribe() waits for a delivery in flight, so it must not be called while holding a
+  // lock the callback takes.
   using Subscriber = std::function<void(std::shared_ptr<const std::string> message)>;
   std::uint64_t subscribe(Subscriber on_message, std::shared_ptr<const std::string>& initial);
   void unsubscribe(std::uint64_t id);

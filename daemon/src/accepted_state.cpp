@@ -1,0 +1,120 @@
+#include "ptzcov/daemon/accepted_state.hpp"
+
+#include <cstdio>
+
+#include "ptzcov/daemon/config.hpp"
+
+namespace ptzcov::daemon {
+namespace {
+
+using nlohmann::json;
+
+json without_density(json doc) {
+  if (doc.is_object()) doc.erase("density");
+  return doc;
+}
+
+// A document's revision, when it is a positive integer; else the first.
+std::int64_t revision_of(const json& record) {
+  const auto it = record.find("revision");
+  if (it == record.end() || !it->is_number_integer() || it->get<std::int64_t>() < 1) return 1;
+  return it->get<std::int64_t>();
+}
+
+bool derives_from(const json& record, const std::string& source) {
+  const auto it = record.find("source");
+  return it != record.end() && it->is_string() && it->get<std::string>() == source;
+}
+
+}  // namespace
+
+std::string fingerprint(const json& doc) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (char c : doc.dump()) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+AcceptedState accepted_from_file(const json& file_doc, std::int64_t max_cells) {
+  // The file must be valid on its own: it is what a reload or a stale state falls back to.
+  const DaemonConfig file_config = parse_config(file_doc, max_cells);
+  const json config_part = without_density(file_doc);
+  ConfigBook book(config_part, max_cells);
+  return AcceptedState{.config = std::move(book),
+                       .density = DensityBook(file_config.density),
+                       .config_source = fingerprint(config_part),
+                       .density_source = fingerprint(file_doc.at("density"))};
+}
+
+AcceptedState restore_accepted(const StateStore& store, const json& file_doc,
+                               std::int64_t max_cells, std::int64_t now_ms, RestoreReport& report) {
+  AcceptedState a = accepted_from_file(file_doc, max_cells);
+  const auto note = [&](LogLevel level, std::string text) {
+    report.notes.emplace_back(level, "state: " + std::move(text));
+  };
+
+  const auto config_state = store.load(kConfigDocument);
+  if (!config_state.problem.empty()) note(LogLevel::kWarning, config_state.problem);
+  if (config_state.doc) {
+    const json& d = *config_state.doc;
+    if (!derives_from(d, a.config_source)) {
+      note(LogLevel::kWarning,
+           "the config file changed since the API's changes were saved; the file wins");
+    } else {
+      try {
+        a.config = ConfigBook(d.at("config"), max_cells);
+        a.config_revision = revision_of(d);
+        report.config_restored = true;
+        note(LogLevel::kInfo,
+             "configuration restored (revision " + std::to_string(a.config_revision) + ")");
+      } catch (const std::exception& e) {
+        note(LogLevel::kError,
+             std::string("the saved configuration is unusable, using the file: ") + e.what());
+      }
+    }
+  }
+
+  const auto density_state = store.load(kDensityDocument);
+  if (!density_state.problem.empty()) note(LogLevel::kWarning, density_state.problem);
+  if (density_state.doc) {
+    const json& d = *density_state.doc;
+    if (!derives_from(d, a.density_source)) {
+      note(LogLevel::kWarning,
+           "the density in the config file changed since the API's changes were saved; the "
+           "file wins");
+    } else {
+      try {
+        a.density = DensityBook::from_json(d.at("density"));
+        a.density_revision = revision_of(d);
+        report.density_restored = true;
+        note(LogLevel::kInfo, "density restored (revision " + std::to_string(a.density_revision) +
+                                  ", " + std::to_string(a.density.gaussians().size()) +
+                                  " Gaussians, " + std::to_string(a.density.events().size()) +
+                                  " events)");
+      } catch (const std::exception& e) {
+        note(LogLevel::kError,
+             std::string("the saved density is unusable, using the file's: ") + e.what());
+      }
+    }
+  }
+  a.density.expire(now_ms);
+  return a;
+}
+
+json config_record(const AcceptedState& s) {
+  return {{"source", s.config_source},
+          {"revision", s.config_revision},
+          {"config", s.config.document()}};
+}
+
+json density_record(const AcceptedState& s) {
+  return {{"source", s.density_source},
+          {"revision", s.density_revision},
+          {"density", s.density.to_json()}};
+}
+
+}  // namespace ptzcov::daemon
