@@ -112,7 +112,7 @@ LoopConfig parse_loop(const json& j) {
   if (!j.is_object()) throw ScenarioError(p, "expected an object");
   reject_unknown(j, p,
                  {"io_timeout_s", "settle_timeout_s", "settle_poll_s", "tolerance_deg",
-                  "rest_poll_s", "retry_min_s", "retry_max_s"});
+                  "rest_poll_s", "retry_min_s", "retry_max_s", "stall_timeout_s"});
   LoopConfig l;
   positive_field(j, "io_timeout_s", p, l.io_timeout_s);
   positive_field(j, "settle_timeout_s", p, l.settle_timeout_s);
@@ -121,6 +121,7 @@ LoopConfig parse_loop(const json& j) {
   positive_field(j, "rest_poll_s", p, l.rest_poll_s);
   positive_field(j, "retry_min_s", p, l.retry_min_s);
   positive_field(j, "retry_max_s", p, l.retry_max_s);
+  positive_field(j, "stall_timeout_s", p, l.stall_timeout_s);
   if (l.retry_max_s < l.retry_min_s)
     throw ScenarioError("loop.retry_max_s", "must be >= retry_min_s");
   return l;

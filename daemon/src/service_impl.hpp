@@ -116,6 +116,10 @@ struct Service::Impl {
 
   std::unique_ptr<ControlLoop> loop;
   std::thread thread;
+  // Steady-clock ticks of the loop thread's last turn; 0 while it is not running.
+  std::atomic<std::int64_t> heartbeat{0};
+  std::atomic<double> stall_limit_s{0.0};
+  void beat() noexcept;
 
   mutable std::mutex raster_mutex;
   mutable coverage::Engine raster_engine;

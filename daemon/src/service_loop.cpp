@@ -15,6 +15,12 @@ SteadyClock::duration seconds(double s) {
   return std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
 }
 
+// The longest an idle loop waits between turns, so that its heartbeat keeps coming well
+// inside the stall limit.
+SteadyClock::duration heartbeat_period(double stall_limit_s) {
+  return std::min<SteadyClock::duration>(std::chrono::seconds(1), seconds(stall_limit_s / 4));
+}
+
 }  // namespace
 
 void Service::start() {
@@ -30,7 +36,9 @@ void Service::start() {
     config_revision = s.accepted.config_revision;
     density_revision = s.accepted.density_revision;
   }
+  s.stall_limit_s.store(config->loop.stall_limit_s());
   s.loop = std::make_unique<ControlLoop>(std::move(*config), s.options.factory, s.options.engine);
+  s.beat();
   s.thread = std::thread(
       [&s, config_revision, density_revision] { s.run(config_revision, density_revision); });
 }
@@ -44,6 +52,18 @@ void Service::stop() {
   }
   if (s.loop) s.loop->cancel();
   if (s.thread.joinable()) s.thread.join();
+  s.heartbeat.store(0);
+}
+
+bool Service::loop_responsive() const {
+  const std::int64_t last = impl_->heartbeat.load();
+  if (last == 0) return false;
+  const auto age = SteadyClock::now() - SteadyClock::time_point(SteadyClock::duration(last));
+  return age <= seconds(impl_->stall_limit_s.load());
+}
+
+void Service::Impl::beat() noexcept {
+  heartbeat.store(SteadyClock::now().time_since_epoch().count());
 }
 
 void Service::Impl::expire_events() {
@@ -66,6 +86,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
   SteadyClock::time_point next_due = SteadyClock::now();
   std::optional<IterationReport> last;
   while (true) {
+    beat();
     expire_events();
     std::optional<DaemonConfig> config;
     bool config_changed = false, density_changed = false;
@@ -91,7 +112,8 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
       }
       if (!go) {
         SteadyClock::time_point until =
-            paused ? SteadyClock::now() + std::chrono::hours(1) : next_due;
+            std::min(paused ? SteadyClock::time_point::max() : next_due,
+                     SteadyClock::now() + heartbeat_period(stall_limit_s.load()));
         if (const auto expiry = accepted.density.next_expiry_ms()) {
           const auto in =
               std::chrono::milliseconds(std::max<std::int64_t>(0, *expiry - unix_ms_now()));
@@ -109,6 +131,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
     }
     try {
       if (config_changed) {
+        stall_limit_s.store(config->loop.stall_limit_s());
         loop->reconfigure(std::move(*config), options.factory);
         last_online.clear();  // re-announced: indices may have moved
         last.reset();         // its cameras may no longer be the configured ones

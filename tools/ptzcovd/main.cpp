@@ -166,6 +166,7 @@ int run(const daemon_cli::DaemonOptions& o) {
   auto next_watchdog = std::chrono::steady_clock::now();
   auto next_status = std::chrono::steady_clock::now();
   std::string last_status;
+  bool watchdog_withheld = false;
   while (!stop_requested) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const auto now = std::chrono::steady_clock::now();
@@ -183,8 +184,16 @@ int run(const daemon_cli::DaemonOptions& o) {
       }
       daemon_cli::notify_ready(status_line(service->metrics()));
     }
+    // The watchdog is fed only while the loop proves progress: a hung loop (a driver call that
+    // ignores its deadline, a deadlock) gets the service restarted instead of left frozen.
     if (watchdog && now >= next_watchdog) {
-      daemon_cli::notify_watchdog();
+      if (service->loop_responsive()) {
+        daemon_cli::notify_watchdog();
+        watchdog_withheld = false;
+      } else if (!watchdog_withheld) {
+        log_error("the control loop shows no progress; the watchdog is no longer fed");
+        watchdog_withheld = true;
+      }
       next_watchdog = now + *watchdog;
     }
     if (now >= next_status) {

@@ -61,6 +61,11 @@ class Service {
   // by their deadlines) and joins it; safe to call twice.
   void start();
   void stop();
+  // Whether the loop thread is running and has shown progress (a turn of its loop: it turns at
+  // least once a second when idle, and an iteration is bounded by its camera deadlines) within
+  // loop.stall_timeout_s. ptzcovd feeds systemd's watchdog only while this holds, so that a
+  // hung loop gets the service restarted.
+  bool loop_responsive() const;
 
   // ---- reads: any thread, never wait for the loop ------------------------------------------
   // GET /state: the last published state document, serialized once per publication.

@@ -1,0 +1,192 @@
+// The Service's threading contracts, in process: unsubscribe() waits for a delivery in flight,
+// and loop_responsive() tells a loop that turns from one stuck in a driver call.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <future>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "ptzcov/daemon/service.hpp"
+
+namespace ptzcov {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+// A one-shot gate that threads wait on until the test opens it.
+class Gate {
+ public:
+  void open() {
+    std::lock_guard lock(m_);
+    open_ = true;
+    cv_.notify_all();
+  }
+  void wait() {
+    std::unique_lock lock(m_);
+    cv_.wait(lock, [&] { return open_; });
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool open_ = false;
+};
+
+// A driver that hangs in connect() until released: a call that ignores its deadline, the one
+// thing the loop's own deadlines cannot bound.
+class HangingCamera final : public drivers::PtzCamera {
+ public:
+  HangingCamera(Gate& release, std::atomic<int>& entered) : release_(release), entered_(entered) {}
+  drivers::Status connect(drivers::Deadline) override {
+    ++entered_;
+    release_.wait();
+    return {drivers::StatusCode::kUnreachable, "released"};
+  }
+  drivers::Status read(drivers::PtzReading&, drivers::Deadline) override { return unreachable(); }
+  drivers::Status absolute_move(const drivers::MoveRequest&, drivers::Deadline) override {
+    return unreachable();
+  }
+  drivers::Status stop(drivers::Deadline) override { return unreachable(); }
+  drivers::Status snapshot(std::vector<std::uint8_t>&, drivers::Deadline) override {
+    return unreachable();
+  }
+  const drivers::DeviceInfo& device_info() const override { return info_; }
+  const drivers::PtzRanges& ranges() const override { return ranges_; }
+
+ private:
+  static drivers::Status unreachable() { return {drivers::StatusCode::kUnreachable, "down"}; }
+  Gate& release_;
+  std::atomic<int>& entered_;
+  drivers::DeviceInfo info_;
+  drivers::PtzRanges ranges_;
+};
+
+json site(bool with_camera) {
+  json doc = json::parse(R"({
+    "environment": {"min": [0, 0, 0], "max": [5, 6, 4], "resolution": [10, 12, 8]},
+    "model": {"sensing": "unlimited", "R": 4, "kappa": 3, "sigma": 1, "lambda": 2, "epsilon": 0.01},
+    "density": {"base": 1, "gaussians": []},
+    "cameras": [],
+    "loop": {"io_timeout_s": 0.2, "settle_timeout_s": 0.2, "retry_min_s": 0.05,
+             "retry_max_s": 0.1, "stall_timeout_s": 0.3}
+  })");
+  if (with_camera) {
+    doc["cameras"].push_back(json::parse(R"({
+      "id": "a", "position": [0.2, 1, 3.8], "url": "http://127.0.0.1:9/onvif/device_service",
+      "calibration": {"mount": {"yaw_deg": 0},
+                      "pan": {"native": [-1, 1], "angle_deg": [-170, 170]},
+                      "tilt": {"native": [-1, 1], "angle_deg": [-90, 0]},
+                      "zoom": {"table": [[0, 30], [1, 3]]}}})"));
+  }
+  return doc;
+}
+
+const json kGaussian = {{"mean", {1.0, 1.0, 0.0}}, {"sigma", 0.5}, {"weight", 2.0}};
+
+// A callback in flight when unsubscribe() is called finishes before unsubscribe() returns, and
+// none comes after: what the subscriber's owner needs to free what the callback touches.
+TEST(ServiceContract, UnsubscribeWaitsForTheDeliveryInFlight) {
+  daemon::Service service(site(false), {});
+  Gate release;
+  std::promise<void> entered;
+  std::atomic<bool> in_callback{false};
+  std::atomic<int> calls{0};
+  std::shared_ptr<const std::string> initial;
+  const auto id = service.subscribe(
+      [&](std::shared_ptr<const std::string>) {
+        if (calls++ == 0) {
+          in_callback = true;
+          entered.set_value();
+          release.wait();
+          in_callback = false;
+        }
+      },
+      initial);
+  // A density write broadcasts on the writer's thread; the callback blocks in it.
+  auto writer = std::async(std::launch::async, [&] { service.add_gaussian(kGaussian); });
+  entered.get_future().wait();
+  std::atomic<bool> returned{false};
+  bool callback_running_at_return = true;
+  std::thread unsubscriber([&] {
+    service.unsubscribe(id);
+    callback_running_at_return = in_callback.load();
+    returned = true;
+  });
+  // One poll's grace for a wrong unsubscribe() to return early; a right one cannot.
+  std::this_thread::sleep_for(50ms);
+  EXPECT_FALSE(returned.load()) << "unsubscribe() returned while its callback was running";
+  release.open();
+  unsubscriber.join();
+  writer.get();
+  EXPECT_FALSE(callback_running_at_return);
+  const int calls_at_unsubscribe = calls.load();
+  service.add_gaussian(kGaussian);  // published after the unsubscription: not delivered
+  EXPECT_EQ(calls.load(), calls_at_unsubscribe);
+}
+
+// A callback may unsubscribe itself without deadlocking on its own delivery.
+TEST(ServiceContract, ACallbackMayUnsubscribeItself) {
+  daemon::Service service(site(false), {});
+  std::uint64_t id = 0;
+  std::atomic<int> calls{0};
+  std::shared_ptr<const std::string> initial;
+  id = service.subscribe(
+      [&](std::shared_ptr<const std::string>) {
+        ++calls;
+        service.unsubscribe(id);
+      },
+      initial);
+  service.add_gaussian(kGaussian);
+  service.add_gaussian(kGaussian);
+  EXPECT_EQ(calls.load(), 1);
+}
+
+// The loop's heartbeat: responsive while it turns (idle, with no camera), not while a driver call
+// hangs past every deadline, and responsive again once the call returns.
+TEST(ServiceContract, LoopResponsiveOnlyWhileTheLoopTurns) {
+  {
+    daemon::Service idle(site(false), {});
+    EXPECT_FALSE(idle.loop_responsive()) << "no loop thread yet";
+    idle.start();
+    // At rest the loop waits between turns; each wait is bounded well inside the 0.3 s limit, so
+    // the heartbeat holds across many waits.
+    for (int k = 0; k < 15; ++k) {
+      EXPECT_TRUE(idle.loop_responsive()) << "poll " << k;
+      std::this_thread::sleep_for(100ms);
+    }
+    idle.stop();
+    EXPECT_FALSE(idle.loop_responsive()) << "stopped";
+  }
+  Gate release;
+  std::atomic<int> entered{0};
+  daemon::Service::Options options;
+  options.factory = [&](const daemon::CameraConfig&) {
+    return std::make_unique<HangingCamera>(release, entered);
+  };
+  daemon::Service hung(site(true), std::move(options));
+  hung.start();
+  while (entered.load() == 0) std::this_thread::sleep_for(10ms);
+  bool went_silent = false;
+  for (int k = 0; k < 100 && !went_silent; ++k) {
+    went_silent = !hung.loop_responsive();
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(went_silent) << "still responsive while stuck in a driver call";
+  release.open();
+  bool back = false;
+  for (int k = 0; k < 100 && !back; ++k) {
+    back = hung.loop_responsive();
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(back) << "not responsive again after the call returned";
+  hung.stop();
+}
+
+}  // namespace
+}  // namespace ptzcov
