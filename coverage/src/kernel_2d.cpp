@@ -2,8 +2,8 @@
 
 namespace ptzcov::coverage::detail {
 
-// Compiled for AVX2 (x86-64-v3) and for the baseline, picked at load time by the CPU. Without
-// FMA contraction both give the same bits.
+// Compiled for each of PTZCOV_KERNEL_CLONES' targets (x86-64-v4, x86-64-v3 and the baseline),
+// picked at load time by the CPU. Without FMA contraction all give the same bits.
 PTZCOV_KERNEL_CLONES
 void run_rows_2d(const PassInput& in, std::int64_t row_begin, std::int64_t row_end, CellSums* sums,
                  RowScratch& scratch) {
