@@ -25,6 +25,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_subdirectory(coverage)
+add_subdirectory(fields)
 add_subdirectory(scenario)
 add_subdirectory(render)
 if(PTZCOV_BUILD_DRIVERS)

@@ -16,4 +16,4 @@ add_library(ptzcov_daemon
   src/tokens.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif
-                                    PRIVATE ptzcov_flags ptzcov_scenario ptzcov_render ptzcov_soap)
+                                    PRIVATE ptzcov_flags ptzcov_fields ptzcov_scenario ptzcov_render ptzcov_soap)

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/drivers/calibration_json.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "ptzcov/scenario/scenario.hpp"
 
 namespace ptzcov::daemon {
@@ -33,15 +34,8 @@ class Problems {
   void check(const std::function<void()>& f) {
     try {
       f();
-    } catch (const scenario::ScenarioError& e) {
-      const std::string what = e.what();
-      list_.push_back({e.field(), what.substr(std::min(what.size(), e.field().size() + 2))});
-    } catch (const drivers::CalibrationJsonError& e) {
-      const std::string what = e.what();
-      const auto colon = what.find(": ");
-      list_.push_back(colon == std::string::npos
-                          ? ConfigProblem{"calibration", what}
-                          : ConfigProblem{what.substr(0, colon), what.substr(colon + 2)});
+    } catch (const fields::FieldError& e) {
+      list_.push_back({e.field(), e.reason()});
     } catch (const std::invalid_argument& e) {
       list_.push_back({"(config)", e.what()});
     }
@@ -162,7 +156,8 @@ ApiConfig parse_api(const json& j, Problems& problems) {
     a.tls_certificate = string_field(*it, "certificate", "api.tls", true);
     a.tls_key = string_field(*it, "key", "api.tls", true);
   }
-  for (auto& problem : a.problems()) problems.add(std::move(problem.field), std::move(problem.reason));
+  for (auto& problem : a.problems())
+    problems.add(std::move(problem.field), std::move(problem.reason));
   return a;
 }
 
@@ -217,7 +212,7 @@ CameraConfig parse_camera(const json& j, const std::string& p,
   problems.check([&] {
     const auto pos = j.find("position");
     if (pos == j.end()) throw ScenarioError(p + ".position", "missing");
-    const Eigen::Vector3d position = drivers::json_vec3(*pos, p + ".position");
+    const Eigen::Vector3d position = fields::vec3(*pos, p + ".position");
     const auto cal = j.find("calibration");
     if (cal == j.end()) throw ScenarioError(p + ".calibration", "missing");
     cam.calibration = drivers::calibration_from_json(*cal, position, p + ".calibration");
@@ -246,8 +241,8 @@ std::vector<ConfigProblem> ApiConfig::problems() const {
     out.push_back({"api.idle_timeout_s", "expected a finite number > 0"});
   if (tls_certificate.empty() != tls_key.empty())
     out.push_back({"api.tls", "certificate and key go together"});
-  for (const auto& [field, path] : {std::pair{"api.tls.certificate", tls_certificate},
-                                    std::pair{"api.tls.key", tls_key}}) {
+  for (const auto& [field, path] :
+       {std::pair{"api.tls.certificate", tls_certificate}, std::pair{"api.tls.key", tls_key}}) {
     std::error_code ec;
     if (!path.empty() && !std::filesystem::is_regular_file(path, ec))
       out.push_back({field, "no such file: " + path});

@@ -2,67 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
+#include <limits>
 #include <stdexcept>
 
 #include "ptzcov/daemon/service_error.hpp"
+#include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::daemon {
 namespace {
 
 using nlohmann::json;
+namespace f = fields;
 
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-void require_object(const json& j, const std::string& path) {
-  if (!j.is_object()) throw invalid(path, "expected a JSON object");
-}
-
-void reject_unknown(const json& j, const std::string& path,
-                    std::initializer_list<const char*> known) {
-  for (const auto& [key, value] : j.items()) {
-    if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
-      std::string list;
-      for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
-      throw invalid(join(path, key), "unknown field (expected one of: " + list + ")");
-    }
+// The book's edits answer requests: a refused field is an invalid request naming it.
+template <class Edit>
+auto as_request(Edit&& edit) {
+  try {
+    return edit();
+  } catch (const f::FieldError& e) {
+    throw invalid(e.field(), e.reason());
   }
-}
-
-// A finite number; `ok` says what else it must be.
-double number(const json& j, const std::string& path, const std::string& key, bool positive,
-              std::optional<double> fallback = std::nullopt) {
-  const auto it = j.find(key);
-  if (it == j.end()) {
-    if (fallback) return *fallback;
-    throw invalid(join(path, key), "missing");
-  }
-  if (!it->is_number()) throw invalid(join(path, key), "expected a number");
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) throw invalid(join(path, key), "expected a finite number");
-  if (positive && !(v > 0.0)) throw invalid(join(path, key), "expected a number > 0");
-  if (!positive && v < 0.0) throw invalid(join(path, key), "expected a number >= 0");
-  return v;
-}
-
-Eigen::Vector3d point(const json& j, const std::string& path, const std::string& key) {
-  const auto it = j.find(key);
-  const std::string at = join(path, key);
-  if (it == j.end()) throw invalid(at, "missing");
-  if (!it->is_array() || it->size() != 3) {
-    throw invalid(at, "expected [x, y, z] (the site is 3-D)");
-  }
-  Eigen::Vector3d v;
-  for (int d = 0; d < 3; ++d) {
-    const json& x = (*it)[static_cast<std::size_t>(d)];
-    if (!x.is_number() || !std::isfinite(x.get<double>())) {
-      throw invalid(at + "[" + std::to_string(d) + "]", "expected a finite number");
-    }
-    v[d] = x.get<double>();
-  }
-  return v;
 }
 
 bool valid_id(const std::string& id) {
@@ -73,19 +32,37 @@ bool valid_id(const std::string& id) {
   });
 }
 
-DensityComponent parse_gaussian(const json& j, const std::string& path) {
-  require_object(j, path);
-  reject_unknown(j, path, {"id", "mean", "sigma", "weight"});
+// A Gaussian's shared fields; the caller reads the others and finishes the object.
+void read_shape(f::Object& j, std::string_view centre, DensityComponent& c) {
+  c.mean = f::vec3(j.at(centre), j.path_of(centre));
+  c.sigma = j.positive("sigma");
+  c.weight = j.non_negative("weight");
+}
+
+DensityComponent parse_gaussian(const json& doc, const std::string& path) {
+  f::Object j(doc, path);
   DensityComponent c;
-  if (const auto it = j.find("id"); it != j.end()) {
-    if (!it->is_string() || !valid_id(it->get<std::string>())) {
-      throw invalid(join(path, "id"), "expected 1 to 64 characters of [A-Za-z0-9_.-]");
+  if (const json* id = j.find("id")) {
+    if (!id->is_string() || !valid_id(id->get<std::string>())) {
+      throw f::FieldError(j.path_of("id"), "expected 1 to 64 characters of [A-Za-z0-9_.-]");
     }
-    c.id = it->get<std::string>();
+    c.id = id->get<std::string>();
   }
-  c.mean = point(j, path, "mean");
-  c.sigma = number(j, path, "sigma", true);
-  c.weight = number(j, path, "weight", false);
+  read_shape(j, "mean", c);
+  j.finish();
+  return c;
+}
+
+DensityComponent parse_event(const json& doc, const std::string& path, bool persisted) {
+  f::Object j(doc, path);
+  DensityComponent c;
+  read_shape(j, "position", c);
+  c.ttl_s = j.positive("ttl_s");
+  if (persisted) {
+    c.id = j.string("id");
+    c.expires_at_ms = f::integer(j.at("expires_at_ms"), j.path_of("expires_at_ms"));
+  }
+  j.finish();
   return c;
 }
 
@@ -127,33 +104,38 @@ bool DensityBook::id_taken(const std::string& id) const {
 }
 
 void DensityBook::replace(const json& doc) {
-  require_object(doc, "");
-  // "events" is accepted and ignored so that what GET returns can be edited and PUT back:
-  // events are posted and expire on their own, a PUT never replaces them.
-  reject_unknown(doc, "", {"base", "gaussians", "events"});
   DensityBook next = *this;
-  next.base_ = number(doc, "", "base", false, 0.0);
-  next.gaussians_.clear();
-  if (const auto it = doc.find("gaussians"); it != doc.end()) {
-    if (!it->is_array()) throw invalid("gaussians", "expected an array");
-    if (it->size() + events_.size() > kMaxComponents) {
-      throw invalid("gaussians", "more than " + std::to_string(kMaxComponents) +
-                                     " components (Gaussians plus events)");
+  as_request([&] {
+    f::Object j(doc, "");
+    next.base_ = 0.0;
+    j.read_non_negative("base", next.base_);
+    // "events" is accepted and ignored so that what GET returns can be edited and PUT back:
+    // events are posted and expire on their own, a PUT never replaces them.
+    (void)j.find("events");
+    next.gaussians_.clear();
+    if (const json* list = j.find("gaussians")) {
+      f::array(*list, "gaussians");
+      if (list->size() + events_.size() > kMaxComponents) {
+        throw f::FieldError("gaussians", "more than " + std::to_string(kMaxComponents) +
+                                             " components (Gaussians plus events)");
+      }
+      for (std::size_t k = 0; k < list->size(); ++k) {
+        const std::string at = f::index("gaussians", k);
+        DensityComponent c = parse_gaussian((*list)[k], at);
+        if (!c.id.empty() && next.id_taken(c.id))
+          throw conflict(at + ".id", "duplicate id " + c.id);
+        next.gaussians_.push_back(c);
+      }
     }
-    for (std::size_t k = 0; k < it->size(); ++k) {
-      const std::string at = "gaussians[" + std::to_string(k) + "]";
-      DensityComponent c = parse_gaussian((*it)[k], at);
-      if (!c.id.empty() && next.id_taken(c.id)) throw conflict(at + ".id", "duplicate id " + c.id);
-      next.gaussians_.push_back(c);
-    }
-    for (auto& c : next.gaussians_)
-      if (c.id.empty()) c.id = next.fresh_id('g');
-  }
+    j.finish();
+  });
+  for (auto& c : next.gaussians_)
+    if (c.id.empty()) c.id = next.fresh_id('g');
   *this = std::move(next);
 }
 
 const DensityComponent& DensityBook::add_gaussian(const json& doc) {
-  DensityComponent c = parse_gaussian(doc, "");
+  DensityComponent c = as_request([&] { return parse_gaussian(doc, ""); });
   if (gaussians_.size() + events_.size() >= kMaxComponents) {
     throw conflict("", "the density already has " + std::to_string(kMaxComponents) + " components");
   }
@@ -171,13 +153,7 @@ void DensityBook::remove_gaussian(const std::string& id) {
 }
 
 const DensityComponent& DensityBook::add_event(const json& doc, std::int64_t now_ms) {
-  require_object(doc, "");
-  reject_unknown(doc, "", {"position", "sigma", "weight", "ttl_s"});
-  DensityComponent c;
-  c.mean = point(doc, "", "position");
-  c.sigma = number(doc, "", "sigma", true);
-  c.weight = number(doc, "", "weight", false);
-  c.ttl_s = number(doc, "", "ttl_s", true);
+  DensityComponent c = as_request([&] { return parse_event(doc, "", false); });
   if (c.ttl_s > kMaxTtlSeconds) throw invalid("ttl_s", "longer than a year");
   if (gaussians_.size() + events_.size() >= kMaxComponents) {
     throw conflict("", "the density already has " + std::to_string(kMaxComponents) + " components");
@@ -226,27 +202,23 @@ json DensityBook::to_json() const {
 DensityBook DensityBook::from_json(const json& doc) {
   try {
     DensityBook book;
-    book.base_ = number(doc, "", "base", false);
-    for (const auto& g : doc.at("gaussians"))
-      book.gaussians_.push_back(parse_gaussian(g, "gaussians"));
-    for (const auto& e : doc.at("events")) {
-      DensityComponent c;
-      c.id = e.at("id").get<std::string>();
-      c.mean = point(e, "events", "position");
-      c.sigma = number(e, "events", "sigma", true);
-      c.weight = number(e, "events", "weight", false);
-      c.ttl_s = number(e, "events", "ttl_s", true);
-      c.expires_at_ms = e.at("expires_at_ms").get<std::int64_t>();
-      book.events_.push_back(c);
+    f::Object j(doc, "density");
+    book.base_ = j.non_negative("base");
+    const json& gaussians = f::array(j.at("gaussians"), "density.gaussians");
+    for (std::size_t k = 0; k < gaussians.size(); ++k) {
+      book.gaussians_.push_back(parse_gaussian(gaussians[k], f::index("density.gaussians", k)));
+      if (book.gaussians_.back().id.empty())
+        throw f::FieldError(f::index("density.gaussians", k) + ".id", "missing");
     }
-    book.next_id_ = doc.at("next_id").get<std::uint64_t>();
-    for (const auto& c : book.gaussians_)
-      if (c.id.empty()) throw std::invalid_argument("a Gaussian without an id");
+    const json& events = f::array(j.at("events"), "density.events");
+    for (std::size_t k = 0; k < events.size(); ++k)
+      book.events_.push_back(parse_event(events[k], f::index("density.events", k), true));
+    book.next_id_ = static_cast<std::uint64_t>(f::integer(
+        j.at("next_id"), "density.next_id", 1, std::numeric_limits<std::int64_t>::max()));
+    j.finish();
     return book;
-  } catch (const ServiceError& e) {
-    throw std::invalid_argument(std::string("density: ") + e.field() + ": " + e.what());
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(std::string("density: ") + e.what());
+  } catch (const f::FieldError& e) {
+    throw std::invalid_argument(e.what());
   }
 }
 

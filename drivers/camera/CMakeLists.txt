@@ -5,4 +5,4 @@ add_library(ptzcov_camera
   src/calibration.cpp
   src/calibration_json.cpp)
 target_include_directories(ptzcov_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptzcov_camera PUBLIC ptzcov_flags Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(ptzcov_camera PUBLIC ptzcov_flags ptzcov_fields Eigen3::Eigen nlohmann_json::nlohmann_json)

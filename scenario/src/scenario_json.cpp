@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "json_fields.hpp"
 #include "ptzcov/coverage/limits.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "ptzcov/scenario/result.hpp"
 #include "ptzcov/scenario/scenario.hpp"
 
@@ -30,18 +30,6 @@ Eigen::VectorXd unit_direction(const json& j, const std::string& path, int dim) 
   return v / n;
 }
 
-double positive(const json& obj, const std::string& path, std::string_view key) {
-  const double v = f::number(f::required(obj, path, key), f::join(path, key));
-  if (!(v > 0.0)) throw ScenarioError(f::join(path, key), "must be > 0");
-  return v;
-}
-
-double non_negative(const json& obj, const std::string& path, std::string_view key) {
-  const double v = f::number(f::required(obj, path, key), f::join(path, key));
-  if (!(v >= 0.0)) throw ScenarioError(f::join(path, key), "must be >= 0");
-  return v;
-}
-
 // [low, high] in degrees within [lo_bound, hi_bound].
 std::pair<double, double> degree_range(const json& j, const std::string& path, double lo_bound,
                                        double hi_bound) {
@@ -54,79 +42,72 @@ std::pair<double, double> degree_range(const json& j, const std::string& path, d
   return {radians(r[0]), radians(r[1])};
 }
 
-coverage::CameraLimits parse_limits(const json& j, const std::string& path, int dim) {
-  f::object(j, path);
-  f::reject_unknown(j, path, {"half_angle_deg", "cone", "pan_tilt"});
+coverage::ConeLimit parse_cone(f::Object c, int dim) {
+  coverage::ConeLimit cone;
+  cone.axis = unit_direction(c.at("axis"), c.path_of("axis"), dim);
+  const double deg = c.number("half_angle_deg");
+  if (!(deg >= 0.0 && deg <= 180.0))
+    throw ScenarioError(c.path_of("half_angle_deg"), "must be in [0, 180] degrees");
+  cone.half_angle = radians(deg);
+  c.finish();
+  return cone;
+}
+
+coverage::PanTiltLimit parse_pan_tilt(f::Object pt, int dim) {
+  coverage::PanTiltLimit limit;
+  limit.frame.resize(dim, dim);
+  if (dim == 2) {
+    const Eigen::VectorXd fw = unit_direction(pt.at("forward"), pt.path_of("forward"), 2);
+    limit.frame.col(0) = fw;
+    limit.frame(0, 1) = -fw[1];  // left: forward turned by +90 degrees
+    limit.frame(1, 1) = fw[0];
+  } else {
+    const Eigen::Vector3d up = unit_direction(pt.at("up"), pt.path_of("up"), 3);
+    Eigen::Vector3d fw = unit_direction(pt.at("forward"), pt.path_of("forward"), 3);
+    fw -= fw.dot(up) * up;  // the mount's forward lies in its horizontal plane
+    if (fw.norm() < 1e-9) throw ScenarioError(pt.path_of("forward"), "must not be parallel to up");
+    fw.normalize();
+    limit.frame.col(0) = fw;
+    limit.frame.col(1) = up.cross(fw);
+    limit.frame.col(2) = up;
+    if (const json* t = pt.find("tilt_deg")) {
+      std::tie(limit.tilt_min, limit.tilt_max) =
+          degree_range(*t, pt.path_of("tilt_deg"), -90.0, 90.0);
+    }
+  }
+  if (const json* p = pt.find("pan_deg")) {
+    std::tie(limit.pan_min, limit.pan_max) = degree_range(*p, pt.path_of("pan_deg"), -720.0, 720.0);
+  }
+  pt.finish();
+  return limit;
+}
+
+coverage::CameraLimits parse_limits(f::Object j, int dim) {
   coverage::CameraLimits limits;
-  if (const json* h = f::optional(j, "half_angle_deg")) {
+  if (const json* h = j.find("half_angle_deg")) {
     std::tie(limits.alpha_min, limits.alpha_max) =
-        degree_range(*h, f::join(path, "half_angle_deg"), 0.0, 90.0);
+        degree_range(*h, j.path_of("half_angle_deg"), 0.0, 90.0);
   }
-  if (f::optional(j, "cone") != nullptr && f::optional(j, "pan_tilt") != nullptr) {
-    throw ScenarioError(f::join(path, "cone"), "give either cone or pan_tilt, not both");
+  if (j.has("cone") && j.has("pan_tilt")) {
+    throw ScenarioError(j.path_of("cone"), "give either cone or pan_tilt, not both");
   }
-  if (const json* c = f::optional(j, "cone")) {
-    const std::string cp = f::join(path, "cone");
-    f::object(*c, cp);
-    f::reject_unknown(*c, cp, {"axis", "half_angle_deg"});
-    coverage::ConeLimit cone;
-    cone.axis = unit_direction(f::required(*c, cp, "axis"), f::join(cp, "axis"), dim);
-    const std::string hp = f::join(cp, "half_angle_deg");
-    const double deg = f::number(f::required(*c, cp, "half_angle_deg"), hp);
-    if (!(deg >= 0.0 && deg <= 180.0)) throw ScenarioError(hp, "must be in [0, 180] degrees");
-    cone.half_angle = radians(deg);
-    limits.direction = cone;
-  }
-  if (const json* pt = f::optional(j, "pan_tilt")) {
-    const std::string pp = f::join(path, "pan_tilt");
-    f::object(*pt, pp);
-    coverage::PanTiltLimit limit;
-    limit.frame.resize(dim, dim);
-    if (dim == 2) {
-      f::reject_unknown(*pt, pp, {"forward", "pan_deg"});
-      const Eigen::VectorXd fw =
-          unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 2);
-      limit.frame.col(0) = fw;
-      limit.frame(0, 1) = -fw[1];  // left: forward turned by +90 degrees
-      limit.frame(1, 1) = fw[0];
-    } else {
-      f::reject_unknown(*pt, pp, {"forward", "up", "pan_deg", "tilt_deg"});
-      const Eigen::Vector3d up = unit_direction(f::required(*pt, pp, "up"), f::join(pp, "up"), 3);
-      Eigen::Vector3d fw =
-          unit_direction(f::required(*pt, pp, "forward"), f::join(pp, "forward"), 3);
-      fw -= fw.dot(up) * up;  // the mount's forward lies in its horizontal plane
-      if (fw.norm() < 1e-9)
-        throw ScenarioError(f::join(pp, "forward"), "must not be parallel to up");
-      fw.normalize();
-      limit.frame.col(0) = fw;
-      limit.frame.col(1) = up.cross(fw);
-      limit.frame.col(2) = up;
-      if (const json* t = f::optional(*pt, "tilt_deg")) {
-        std::tie(limit.tilt_min, limit.tilt_max) =
-            degree_range(*t, f::join(pp, "tilt_deg"), -90.0, 90.0);
-      }
-    }
-    if (const json* p = f::optional(*pt, "pan_deg")) {
-      std::tie(limit.pan_min, limit.pan_max) =
-          degree_range(*p, f::join(pp, "pan_deg"), -720.0, 720.0);
-    }
-    limits.direction = limit;
-  }
+  if (j.has("cone")) limits.direction = parse_cone(j.object("cone"), dim);
+  if (j.has("pan_tilt")) limits.direction = parse_pan_tilt(j.object("pan_tilt"), dim);
+  j.finish();
   return limits;
 }
 
 }  // namespace
 
-coverage::Grid parse_environment(const json& j, const std::string& path, std::int64_t max_cells) {
-  f::object(j, path);
-  f::reject_unknown(j, path, {"min", "max", "resolution"});
-  const json& jmin = f::array(f::required(j, path, "min"), f::join(path, "min"));
+coverage::Grid parse_environment(const json& doc, const std::string& path, std::int64_t max_cells) {
+  f::Object j(doc, path);
+  const json& jmin = f::array(j.at("min"), j.path_of("min"));
   const int dim = static_cast<int>(jmin.size());
-  if (dim != 2 && dim != 3) throw ScenarioError(f::join(path, "min"), "expected 2 or 3 numbers");
-  const Eigen::VectorXd lo = f::vector(jmin, f::join(path, "min"), dim);
-  const Eigen::VectorXd hi = f::vector(f::required(j, path, "max"), f::join(path, "max"), dim);
-  const std::string rp = f::join(path, "resolution");
-  const json& jres = f::array(f::required(j, path, "resolution"), rp);
+  if (dim != 2 && dim != 3) throw ScenarioError(j.path_of("min"), "expected 2 or 3 numbers");
+  const Eigen::VectorXd lo = j.vector("min", dim);
+  const Eigen::VectorXd hi = j.vector("max", dim);
+  const std::string rp = j.path_of("resolution");
+  const json& jres = f::array(j.at("resolution"), rp);
   if (jres.size() != static_cast<std::size_t>(dim)) {
     throw ScenarioError(
         rp, "expected " + std::to_string(dim) + " integers, got " + std::to_string(jres.size()));
@@ -145,91 +126,86 @@ coverage::Grid parse_environment(const json& j, const std::string& path, std::in
   }
   for (int d = 0; d < dim; ++d) {
     if (!(hi[d] > lo[d])) {
-      throw ScenarioError(f::index(f::join(path, "max"), static_cast<std::size_t>(d)),
+      throw ScenarioError(f::index(j.path_of("max"), static_cast<std::size_t>(d)),
                           "must exceed min");
     }
   }
+  j.finish();
   return coverage::Grid(lo, hi, res, max_cells);
 }
 
-coverage::Model parse_model(const json& j, const std::string& path,
+coverage::Model parse_model(const json& doc, const std::string& path,
                             coverage::SensingParams& defaults) {
-  f::object(j, path);
-  f::reject_unknown(j, path, {"sensing", "R", "kappa", "sigma", "lambda", "epsilon"});
+  f::Object j(doc, path);
   coverage::Model model;
-  const std::string sp = f::join(path, "sensing");
-  const std::string sensing = f::string(f::required(j, path, "sensing"), sp);
+  const std::string sensing = j.string("sensing");
   if (sensing == "unlimited") {
     model.sensing = coverage::Sensing::kUnlimited;
   } else if (sensing == "limited") {
     model.sensing = coverage::Sensing::kLimited;
   } else {
-    throw ScenarioError(sp, "must be \"unlimited\" or \"limited\", got \"" + sensing + "\"");
+    throw ScenarioError(j.path_of("sensing"),
+                        "must be \"unlimited\" or \"limited\", got \"" + sensing + "\"");
   }
-  defaults.R = positive(j, path, "R");
-  defaults.kappa = positive(j, path, "kappa");
-  defaults.sigma = positive(j, path, "sigma");
-  defaults.lambda = non_negative(j, path, "lambda");
-  const std::string ep = f::join(path, "epsilon");
-  model.epsilon = f::number(f::required(j, path, "epsilon"), ep);
-  if (!(model.epsilon > 0.0 && model.epsilon < 1.0)) throw ScenarioError(ep, "must be in (0, 1)");
+  defaults.R = j.positive("R");
+  defaults.kappa = j.positive("kappa");
+  defaults.sigma = j.positive("sigma");
+  defaults.lambda = j.non_negative("lambda");
+  model.epsilon = j.number("epsilon");
+  if (!(model.epsilon > 0.0 && model.epsilon < 1.0))
+    throw ScenarioError(j.path_of("epsilon"), "must be in (0, 1)");
+  j.finish();
   return model;
 }
 
-coverage::Density parse_density(const json& j, const std::string& path, int dim) {
-  f::object(j, path);
-  f::reject_unknown(j, path, {"base", "gaussians"});
+coverage::Density parse_density(const json& doc, const std::string& path, int dim) {
+  f::Object j(doc, path);
   coverage::Density density;
-  density.base = non_negative(j, path, "base");
-  const std::string gp = f::join(path, "gaussians");
-  const json& gs = f::array(f::required(j, path, "gaussians"), gp);
+  density.base = j.non_negative("base");
+  const std::string gp = j.path_of("gaussians");
+  const json& gs = f::array(j.at("gaussians"), gp);
   for (std::size_t k = 0; k < gs.size(); ++k) {
-    const std::string at = f::index(gp, k);
-    f::object(gs[k], at);
-    f::reject_unknown(gs[k], at, {"mean", "sigma", "weight"});
-    coverage::Gaussian g;
-    g.mean = f::vector(f::required(gs[k], at, "mean"), f::join(at, "mean"), dim);
-    g.sigma = positive(gs[k], at, "sigma");
-    g.weight = non_negative(gs[k], at, "weight");
-    density.gaussians.push_back(std::move(g));
+    f::Object g(gs[k], f::index(gp, k));
+    coverage::Gaussian gaussian;
+    gaussian.mean = g.vector("mean", dim);
+    gaussian.sigma = g.positive("sigma");
+    gaussian.weight = g.non_negative("weight");
+    g.finish();
+    density.gaussians.push_back(std::move(gaussian));
   }
+  j.finish();
   return density;
 }
 
-coverage::Camera parse_camera(const json& j, const std::string& path, int dim,
+coverage::Camera parse_camera(const json& doc, const std::string& path, int dim,
                               const coverage::SensingParams& defaults, bool allow_unknown,
                               std::string& id) {
-  f::object(j, path);
-  if (!allow_unknown) {
-    f::reject_unknown(j, path,
-                      {"id", "position", "direction", "half_angle_deg", "R", "kappa", "sigma",
-                       "lambda", "limits"});
-  }
-  id = f::string(f::required(j, path, "id"), f::join(path, "id"));
-  if (id.empty()) throw ScenarioError(f::join(path, "id"), "must not be empty");
+  f::Object j(doc, path);
+  if (allow_unknown) j.allow_unknown();
+  id = j.string("id");
+  if (id.empty()) throw ScenarioError(j.path_of("id"), "must not be empty");
   coverage::Camera cam;
-  cam.position = f::vector(f::required(j, path, "position"), f::join(path, "position"), dim);
-  cam.direction =
-      unit_direction(f::required(j, path, "direction"), f::join(path, "direction"), dim);
-  cam.half_angle =
-      half_angle(f::required(j, path, "half_angle_deg"), f::join(path, "half_angle_deg"));
+  cam.position = j.vector("position", dim);
+  cam.direction = unit_direction(j.at("direction"), j.path_of("direction"), dim);
+  cam.half_angle = half_angle(j.at("half_angle_deg"), j.path_of("half_angle_deg"));
   cam.params = defaults;
-  if (f::optional(j, "R") != nullptr) cam.params.R = positive(j, path, "R");
-  if (f::optional(j, "kappa") != nullptr) cam.params.kappa = positive(j, path, "kappa");
-  if (f::optional(j, "sigma") != nullptr) cam.params.sigma = positive(j, path, "sigma");
-  if (f::optional(j, "lambda") != nullptr) cam.params.lambda = non_negative(j, path, "lambda");
-  if (const json* l = f::optional(j, "limits")) {
-    cam.limits = parse_limits(*l, f::join(path, "limits"), dim);
+  j.read_positive("R", cam.params.R);
+  j.read_positive("kappa", cam.params.kappa);
+  j.read_positive("sigma", cam.params.sigma);
+  j.read_non_negative("lambda", cam.params.lambda);
+  if (j.has("limits")) {
+    cam.limits = parse_limits(j.object("limits"), dim);
     const Eigen::VectorXd reachable =
         coverage::clamp_direction(cam.limits.direction, cam.direction);
     if (reachable.dot(cam.direction) < 1.0 - 1e-12) {
-      throw ScenarioError(f::join(path, "direction"), "outside the camera's direction limits");
+      throw ScenarioError(j.path_of("direction"), "outside the camera's direction limits");
     }
     if (cam.half_angle < cam.limits.alpha_min - 1e-12 ||
         cam.half_angle > cam.limits.alpha_max + 1e-12) {
-      throw ScenarioError(f::join(path, "half_angle_deg"), "outside limits.half_angle_deg");
+      throw ScenarioError(j.path_of("half_angle_deg"), "outside limits.half_angle_deg");
     }
   }
+  j.finish();
   try {
     coverage::validate(cam, dim);
   } catch (const std::invalid_argument& e) {
@@ -239,14 +215,14 @@ coverage::Camera parse_camera(const json& j, const std::string& path, int dim,
 }
 
 Scenario parse_scenario(const json& doc, const ParseOptions& options) {
-  f::object(doc, "");
-  coverage::Grid grid =
-      parse_environment(f::required(doc, "", "environment"), "environment", options.max_cells);
+  f::Object j(doc, "");
+  coverage::Grid grid = parse_environment(j.at("environment"), "environment", options.max_cells);
   const int dim = grid.dim();
   coverage::SensingParams defaults;
-  const coverage::Model model = parse_model(f::required(doc, "", "model"), "model", defaults);
-  coverage::Density density = parse_density(f::required(doc, "", "density"), "density", dim);
-  const json& jc = f::array(f::required(doc, "", "cameras"), "cameras");
+  const coverage::Model model = parse_model(j.at("model"), "model", defaults);
+  coverage::Density density = parse_density(j.at("density"), "density", dim);
+  const json& jc = f::array(j.at("cameras"), "cameras");
+  // Other top-level members are not refused: a comment, a camsim scene's tags.
   std::vector<std::string> ids;
   std::vector<coverage::Camera> cameras;
   std::set<std::string> seen;
@@ -264,13 +240,7 @@ Scenario parse_scenario(const json& doc, const ParseOptions& options) {
 }
 
 Scenario parse_scenario_text(const std::string& text, const ParseOptions& options) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
-    throw ScenarioError("(document)", std::string("malformed JSON: ") + e.what());
-  }
-  return parse_scenario(doc, options);
+  return parse_scenario(f::parse(text, "(document)"), options);
 }
 
 }  // namespace ptzcov::scenario

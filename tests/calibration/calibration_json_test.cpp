@@ -45,7 +45,11 @@ TEST(CalibrationJson, ErrorsNameTheFieldAndReason) {
   EXPECT_EQ(error_of(j), "cameras[0].calibration.pan.native: missing");
   j = sample();
   j["tilt"]["angle_deg"] = {0, "x"};
-  EXPECT_EQ(error_of(j), "cameras[0].calibration.tilt.angle_deg[1]: must be a number");
+  EXPECT_EQ(error_of(j), "cameras[0].calibration.tilt.angle_deg[1]: expected a number, got string");
+  j = sample();
+  j["pan"]["nativ"] = {-1, 1};  // a typo is refused, not ignored
+  EXPECT_EQ(error_of(j).rfind("cameras[0].calibration.pan.nativ: unknown field", 0), 0u)
+      << error_of(j);
   j = sample();
   j["zoom"]["table"] = {{0, 14}, {0, 3}};
   EXPECT_EQ(error_of(j), "cameras[0].calibration: zoom.table[1]: native zoom must rise strictly");

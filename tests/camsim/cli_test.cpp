@@ -53,7 +53,7 @@ TEST(CamsimCli, PrintConfigGivesPtzcovdEveryCamerasUrlCredentialsAndCalibration)
     EXPECT_EQ(c["url"], "http://127.0.0.1:" + std::to_string(9100 + i) + "/onvif/device_service");
     EXPECT_EQ(c["user"], "admin");
     EXPECT_EQ(c["password"], "ptzcov-demo");
-    const Eigen::Vector3d pos = ptzcov::drivers::json_vec3(c["position"], "position");
+    const Eigen::Vector3d pos = ptzcov::fields::vec3(c["position"], "position");
     const auto cal = ptzcov::drivers::calibration_from_json(c["calibration"], pos, "calibration");
     // The daemon's calibration maps native poses exactly as the simulator does.
     const auto& truth = scene.cameras[i].cal;

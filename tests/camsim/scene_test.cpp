@@ -69,7 +69,10 @@ TEST(Scene, ErrorsNameTheFieldAndTheReason) {
   EXPECT_EQ(error_of(j), "cameras[0].lens.tele_vfov_deg: must be below wide_vfov_deg");
   j = demo_json();
   j["environment"]["max"] = {5, 6.5};
-  EXPECT_EQ(error_of(j), "environment.max: must be an array of three numbers");
+  EXPECT_EQ(error_of(j), "environment.max: expected 3 numbers, got 2");
+  j = demo_json();
+  j["cameras"][0]["lens"]["zoom_ratoi"] = 12;  // a typo is refused, not ignored
+  EXPECT_EQ(error_of(j).rfind("cameras[0].lens.zoom_ratoi: unknown field", 0), 0u) << error_of(j);
 }
 
 }  // namespace

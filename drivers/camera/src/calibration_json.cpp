@@ -8,76 +8,47 @@ namespace ptzcov::drivers {
 
 namespace {
 
+namespace f = fields;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-[[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw CalibrationJsonError(where + ": " + why);
-}
-
-std::string join(const std::string& where, const char* key) {
-  return where.empty() ? std::string(key) : where + "." + key;
-}
-
-const nlohmann::json& member(const nlohmann::json& obj, const char* key, const std::string& where) {
-  if (!obj.is_object()) fail(where, "must be an object");
-  auto it = obj.find(key);
-  if (it == obj.end()) fail(join(where, key), "missing");
-  return *it;
-}
-
-double number(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_number()) fail(where, "must be a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) fail(where, "must be finite");
-  return x;
-}
-
 std::pair<double, double> pair_of(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_array() || v.size() != 2) fail(where, "must be an array of two numbers");
-  return {number(v[0], where + "[0]"), number(v[1], where + "[1]")};
+  const Eigen::VectorXd p = f::vector(v, where, 2);
+  return {p[0], p[1]};
 }
 
 }  // namespace
 
-double json_number(const nlohmann::json& obj, const char* key, const std::string& where) {
-  return number(member(obj, key, where), join(where, key));
-}
-
-Eigen::Vector3d json_vec3(const nlohmann::json& value, const std::string& where) {
-  if (!value.is_array() || value.size() != 3) fail(where, "must be an array of three numbers");
-  return {number(value[0], where + "[0]"), number(value[1], where + "[1]"),
-          number(value[2], where + "[2]")};
-}
-
 Eigen::Matrix3d rotation_from_json(const nlohmann::json& value, const std::string& where) {
-  if (!value.is_object()) fail(where, "must be an object");
-  if (value.contains("matrix")) {
-    const auto& m = value["matrix"];
-    const std::string w = join(where, "matrix");
-    if (!m.is_array() || m.size() != 3) fail(w, "must be three rows of three numbers");
+  f::Object j(value, where);
+  if (const nlohmann::json* m = j.find("matrix")) {
+    const std::string w = j.path_of("matrix");
+    if (!m->is_array() || m->size() != 3)
+      throw f::FieldError(w, "must be three rows of three numbers");
     Eigen::Matrix3d r;
-    for (int i = 0; i < 3; ++i) {
-      r.row(i) = json_vec3(m[static_cast<std::size_t>(i)], w + "[" + std::to_string(i) + "]");
-    }
+    for (std::size_t i = 0; i < 3; ++i)
+      r.row(static_cast<Eigen::Index>(i)) = f::vec3((*m)[i], f::index(w, i));
     if (!(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
         std::abs(r.determinant() - 1.0) > 1e-6) {
-      fail(w, "must be a rotation (orthonormal, determinant +1)");
+      throw f::FieldError(w, "must be a rotation (orthonormal, determinant +1)");
     }
+    j.finish();
     return r;
   }
-  auto angle = [&](const char* key) {
-    return value.contains(key) ? json_number(value, key, where) * kDeg : 0.0;
-  };
-  return rotation_ypr(angle("yaw_deg"), angle("pitch_deg"), angle("roll_deg"));
+  double yaw = 0.0, pitch = 0.0, roll = 0.0;
+  j.read_number("yaw_deg", yaw);
+  j.read_number("pitch_deg", pitch);
+  j.read_number("roll_deg", roll);
+  j.finish();
+  return rotation_ypr(yaw * kDeg, pitch * kDeg, roll * kDeg);
 }
 
-AxisMap axis_from_json(const nlohmann::json& value, const std::string& where) {
+AxisMap axis_from_json(fields::Object& j) {
   AxisMap a;
-  std::tie(a.native_min, a.native_max) =
-      pair_of(member(value, "native", where), join(where, "native"));
-  if (!(a.native_min < a.native_max)) fail(join(where, "native"), "min must be below max");
-  const auto [lo, hi] = pair_of(member(value, "angle_deg", where), join(where, "angle_deg"));
-  if (lo == hi) fail(join(where, "angle_deg"), "the two ends must differ");
+  std::tie(a.native_min, a.native_max) = pair_of(j.at("native"), j.path_of("native"));
+  if (!(a.native_min < a.native_max))
+    throw f::FieldError(j.path_of("native"), "min must be below max");
+  const auto [lo, hi] = pair_of(j.at("angle_deg"), j.path_of("angle_deg"));
+  if (lo == hi) throw f::FieldError(j.path_of("angle_deg"), "the two ends must differ");
   a.angle_at_min = lo * kDeg;
   a.angle_at_max = hi * kDeg;
   return a;
@@ -85,10 +56,10 @@ AxisMap axis_from_json(const nlohmann::json& value, const std::string& where) {
 
 ZoomTable zoom_table_from_json(const nlohmann::json& value, const std::string& where) {
   if (!value.is_array() || value.size() < 2)
-    fail(where, "must be an array of >= 2 [zoom, alpha_deg]");
+    throw f::FieldError(where, "must be an array of >= 2 [zoom, alpha_deg]");
   ZoomTable t;
   for (std::size_t i = 0; i < value.size(); ++i) {
-    const auto [z, a] = pair_of(value[i], where + "[" + std::to_string(i) + "]");
+    const auto [z, a] = pair_of(value[i], f::index(where, i));
     t.points.emplace_back(z, a * kDeg);
   }
   return t;
@@ -96,15 +67,20 @@ ZoomTable zoom_table_from_json(const nlohmann::json& value, const std::string& w
 
 Calibration calibration_from_json(const nlohmann::json& value, const Eigen::Vector3d& position,
                                   const std::string& where) {
+  f::Object j(value, where);
   Calibration c;
   c.position = position;
-  c.mount = rotation_from_json(member(value, "mount", where), join(where, "mount"));
-  c.pan = axis_from_json(member(value, "pan", where), join(where, "pan"));
-  c.tilt = axis_from_json(member(value, "tilt", where), join(where, "tilt"));
-  const auto& zoom = member(value, "zoom", where);
-  c.zoom = zoom_table_from_json(member(zoom, "table", join(where, "zoom")),
-                                join(join(where, "zoom"), "table"));
-  if (auto e = validate(c)) fail(where, *e);
+  c.mount = rotation_from_json(j.at("mount"), j.path_of("mount"));
+  for (auto [key, axis] : {std::pair{"pan", &c.pan}, std::pair{"tilt", &c.tilt}}) {
+    f::Object a = j.object(key);
+    *axis = axis_from_json(a);
+    a.finish();
+  }
+  f::Object zoom = j.object("zoom");
+  c.zoom = zoom_table_from_json(zoom.at("table"), zoom.path_of("table"));
+  zoom.finish();
+  j.finish();
+  if (auto e = validate(c)) throw f::FieldError(where, *e);
   return c;
 }
 

@@ -8,220 +8,197 @@
 #include <sstream>
 
 #include "ptzcov/drivers/calibration_json.hpp"
+#include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::camsim {
 
 namespace {
 
-using drivers::CalibrationJsonError;
+namespace f = fields;
 using nlohmann::json;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-[[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw SceneError(where + ": " + why);
+int image_size(f::Object& image, const char* key) {
+  return static_cast<int>(f::integer(image.at(key), image.path_of(key), 1, 8192));
 }
 
-const json& member(const json& obj, const char* key, const std::string& where) {
-  if (!obj.is_object()) fail(where, "must be an object");
-  auto it = obj.find(key);
-  if (it == obj.end()) fail(where + "." + key, "missing");
-  return *it;
-}
-
-double positive(const json& obj, const char* key, const std::string& where) {
-  const double x = drivers::json_number(obj, key, where);
-  if (!(x > 0.0)) fail(where + "." + key, "must be > 0");
-  return x;
-}
-
-std::string text(const json& obj, const char* key, const std::string& where,
-                 const std::string& fallback, bool required = false) {
-  auto it = obj.find(key);
-  if (it == obj.end()) {
-    if (required) fail(where + "." + key, "missing");
-    return fallback;
-  }
-  if (!it->is_string()) fail(where + "." + key, "must be a string");
-  return it->get<std::string>();
-}
-
-int positive_int(const json& obj, const char* key, const std::string& where) {
-  const auto& v = member(obj, key, where);
-  if (!v.is_number_integer() || v.get<long long>() <= 0 || v.get<long long>() > 8192) {
-    fail(where + "." + key, "must be an integer in 1..8192");
-  }
-  return static_cast<int>(v.get<long long>());
-}
-
-void parse_environment(const json& j, Scene& s) {
-  s.environment = member(j, "environment", "");
-  s.model = member(j, "model", "");
-  s.density = member(j, "density", "");
-  if (!s.model.is_object()) fail("model", "must be an object");
-  if (!s.density.is_object()) fail("density", "must be an object");
-  s.room_min = drivers::json_vec3(member(s.environment, "min", "environment"), "environment.min");
-  s.room_max = drivers::json_vec3(member(s.environment, "max", "environment"), "environment.max");
+void parse_environment(f::Object& root, Scene& s) {
+  s.environment = root.at("environment");
+  s.model = root.at("model");
+  s.density = root.at("density");
+  if (!s.model.is_object()) throw SceneError("model", "must be an object");
+  if (!s.density.is_object()) throw SceneError("density", "must be an object");
+  f::Object env(s.environment, "environment");
+  env.allow_unknown();  // the scenario parser checks the rest of it
+  s.room_min = env.vec3("min");
+  s.room_max = env.vec3("max");
   if (!(s.room_min.array() < s.room_max.array()).all()) {
-    fail("environment.max", "must exceed environment.min on every axis");
+    throw SceneError("environment.max", "must exceed environment.min on every axis");
   }
-  const auto& res = member(s.environment, "resolution", "environment");
-  if (!res.is_array() || res.size() != 3) fail("environment.resolution", "must be three integers");
-  for (const auto& r : res) {
-    if (!r.is_number_integer() || r.get<long long>() < 1) {
-      fail("environment.resolution", "must be positive integers");
-    }
-  }
+  const json& res = env.at("resolution");
+  if (!res.is_array() || res.size() != 3)
+    throw SceneError("environment.resolution", "must be three integers");
+  for (std::size_t d = 0; d < 3; ++d) f::integer(res[d], f::index("environment.resolution", d), 1);
 }
 
 // The scene's per-axis objects are calibration axes plus a speed.
-drivers::AxisMap axis(const json& cam, const char* key, const std::string& where, double& speed) {
-  const std::string w = where + "." + key;
-  const auto& a = member(cam, key, where);
-  drivers::AxisMap m = drivers::axis_from_json(a, w);
-  speed = positive(a, "speed_deg_s", w) * kDeg * std::abs(m.native_per_radian());
+drivers::AxisMap axis(f::Object& cam, const char* key, double& speed) {
+  f::Object a = cam.object(key);
+  const drivers::AxisMap m = drivers::axis_from_json(a);
+  speed = a.positive("speed_deg_s") * kDeg * std::abs(m.native_per_radian());
+  a.finish();
   return m;
 }
 
-SimCamera parse_camera(const json& c, const std::string& w, const Scene& s) {
+// The zoom table as given, or the lens law between the native ends.
+drivers::ZoomTable zoom_table(f::Object& c, f::Object& zoom, std::pair<double, double> native) {
+  if (const json* table = zoom.find("table")) {
+    drivers::ZoomTable t = drivers::zoom_table_from_json(*table, zoom.path_of("table"));
+    if (t.native_min() != native.first || t.native_max() != native.second) {
+      throw SceneError(zoom.path_of("table"), "must start at native min and end at native max");
+    }
+    return t;
+  }
+  f::Object lens = c.object("lens");
+  const drivers::Lens l{lens.positive("wide_vfov_deg") * kDeg,
+                        lens.positive("tele_vfov_deg") * kDeg, lens.positive("zoom_ratio")};
+  if (!(l.wide_vfov < std::numbers::pi))
+    throw SceneError(lens.path_of("wide_vfov_deg"), "must be below 180");
+  if (!(l.tele_vfov < l.wide_vfov))
+    throw SceneError(lens.path_of("tele_vfov_deg"), "must be below wide_vfov_deg");
+  if (!(l.zoom_ratio > 1.0)) throw SceneError(lens.path_of("zoom_ratio"), "must be > 1");
+  lens.finish();
+  return drivers::default_zoom_table(l, native.first, native.second);
+}
+
+SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
+  f::Object c(doc, w);
   SimCamera cam;
-  cam.id = text(c, "id", w, "", true);
-  if (cam.id.empty()) fail(w + ".id", "must not be empty");
-  cam.cal.position = drivers::json_vec3(member(c, "position", w), w + ".position");
+  cam.id = c.string("id");
+  if (cam.id.empty()) throw SceneError(c.path_of("id"), "must not be empty");
+  cam.cal.position = c.vec3("position");
   if (!(cam.cal.position.array() > s.room_min.array()).all() ||
       !(cam.cal.position.array() < s.room_max.array()).all()) {
-    fail(w + ".position",
-         "must lie strictly inside the environment (the renderer looks out from it)");
+    throw SceneError(c.path_of("position"),
+                     "must lie strictly inside the environment (the renderer looks out from it)");
   }
-  cam.direction = drivers::json_vec3(member(c, "direction", w), w + ".direction");
-  if (!(cam.direction.norm() > 0.0)) fail(w + ".direction", "must not be zero");
+  cam.direction = c.vec3("direction");
+  if (!(cam.direction.norm() > 0.0)) throw SceneError(c.path_of("direction"), "must not be zero");
   cam.direction.normalize();
-  cam.half_angle = drivers::json_number(c, "half_angle_deg", w) * kDeg;
+  cam.half_angle = c.number("half_angle_deg") * kDeg;
   if (!(cam.half_angle > 0.0) || !(cam.half_angle < std::numbers::pi / 2)) {
-    fail(w + ".half_angle_deg", "must be in (0, 90)");
+    throw SceneError(c.path_of("half_angle_deg"), "must be in (0, 90)");
   }
-  cam.cal.mount = c.contains("mount") ? drivers::rotation_from_json(c["mount"], w + ".mount")
-                                      : Eigen::Matrix3d::Identity();
+  cam.cal.mount = c.has("mount") ? drivers::rotation_from_json(c.at("mount"), c.path_of("mount"))
+                                 : Eigen::Matrix3d::Identity();
 
-  const std::string space = text(c, "pan_tilt_space", w, "generic");
+  std::string space = "generic";
+  c.read_string("pan_tilt_space", space);
   if (space == "generic") {
     cam.pan_tilt_space = kGenericPanTiltSpace;
   } else if (space == "degrees") {
     cam.pan_tilt_space = kDegreesPanTiltSpace;
   } else {
-    fail(w + ".pan_tilt_space", "must be \"generic\" or \"degrees\"");
+    throw SceneError(c.path_of("pan_tilt_space"), "must be \"generic\" or \"degrees\"");
   }
   cam.zoom_space = kGenericZoomSpace;
-  cam.cal.pan = axis(c, "pan", w, cam.pan_speed);
-  cam.cal.tilt = axis(c, "tilt", w, cam.tilt_speed);
+  cam.cal.pan = axis(c, "pan", cam.pan_speed);
+  cam.cal.tilt = axis(c, "tilt", cam.tilt_speed);
   if (space == "degrees") {
     for (const auto* a : {&cam.cal.pan, &cam.cal.tilt}) {
       if (std::abs(std::abs(a->native_per_radian()) * kDeg - 1.0) > 1e-9) {
-        fail(w + ".pan_tilt_space", "\"degrees\" needs native ranges that are the angles");
+        throw SceneError(c.path_of("pan_tilt_space"),
+                         "\"degrees\" needs native ranges that are the angles");
       }
     }
   }
 
-  const std::string zw = w + ".zoom";
-  const auto& zoom = member(c, "zoom", w);
-  const auto [zlo, zhi] = [&] {
-    const auto& n = member(zoom, "native", zw);
-    if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number() ||
-        !(n[0].get<double>() < n[1].get<double>())) {
-      fail(zw + ".native", "must be [min, max] with min < max");
-    }
-    return std::pair{n[0].get<double>(), n[1].get<double>()};
-  }();
-  cam.zoom_speed = positive(zoom, "speed_native_s", zw);
-  if (zoom.contains("table")) {
-    cam.cal.zoom = drivers::zoom_table_from_json(zoom["table"], zw + ".table");
-    if (cam.cal.zoom.native_min() != zlo || cam.cal.zoom.native_max() != zhi) {
-      fail(zw + ".table", "must start at native min and end at native max");
-    }
-  } else {
-    const std::string lw = w + ".lens";
-    const auto& lens = member(c, "lens", w);
-    const drivers::Lens l{positive(lens, "wide_vfov_deg", lw) * kDeg,
-                          positive(lens, "tele_vfov_deg", lw) * kDeg,
-                          positive(lens, "zoom_ratio", lw)};
-    if (!(l.wide_vfov < std::numbers::pi)) fail(lw + ".wide_vfov_deg", "must be below 180");
-    if (!(l.tele_vfov < l.wide_vfov)) fail(lw + ".tele_vfov_deg", "must be below wide_vfov_deg");
-    if (!(l.zoom_ratio > 1.0)) fail(lw + ".zoom_ratio", "must be > 1");
-    cam.cal.zoom = drivers::default_zoom_table(l, zlo, zhi);
-  }
-  if (auto e = drivers::validate(cam.cal)) fail(w, *e);
+  f::Object zoom = c.object("zoom");
+  const Eigen::VectorXd native = f::vector(zoom.at("native"), zoom.path_of("native"), 2);
+  if (!(native[0] < native[1]))
+    throw SceneError(zoom.path_of("native"), "must be [min, max] with min < max");
+  cam.zoom_speed = zoom.positive("speed_native_s");
+  cam.cal.zoom = zoom_table(c, zoom, {native[0], native[1]});
+  zoom.finish();
+  if (auto e = drivers::validate(cam.cal)) throw SceneError(w, *e);
 
-  const auto& image = member(c, "image", w);
-  cam.width = positive_int(image, "width", w + ".image");
-  cam.height = positive_int(image, "height", w + ".image");
-  const auto& cred = member(c, "credentials", w);
-  cam.user = text(cred, "user", w + ".credentials", "", true);
-  cam.password = text(cred, "password", w + ".credentials", "", true);
-  if (cam.user.empty()) fail(w + ".credentials.user", "must not be empty");
-  if (c.contains("clock_offset_s"))
-    cam.clock_offset_s = drivers::json_number(c, "clock_offset_s", w);
-  const json dev = c.value("device", json::object());
-  const std::string dw = w + ".device";
-  cam.device.manufacturer = text(dev, "manufacturer", dw, "ptzcov");
-  cam.device.model = text(dev, "model", dw, "camsim PTZ");
-  cam.device.firmware = text(dev, "firmware", dw, "camsim-0.1");
-  cam.device.serial = text(dev, "serial", dw, "CAMSIM-" + cam.id);
+  f::Object image = c.object("image");
+  cam.width = image_size(image, "width");
+  cam.height = image_size(image, "height");
+  image.finish();
+  f::Object cred = c.object("credentials");
+  cam.user = cred.string("user");
+  cam.password = cred.string("password");
+  if (cam.user.empty()) throw SceneError(cred.path_of("user"), "must not be empty");
+  cred.finish();
+  c.read_number("clock_offset_s", cam.clock_offset_s);
+  cam.device = {"ptzcov", "camsim PTZ", "camsim-0.1", "CAMSIM-" + cam.id};
+  if (c.has("device")) {
+    f::Object dev = c.object("device");
+    dev.read_string("manufacturer", cam.device.manufacturer);
+    dev.read_string("model", cam.device.model);
+    dev.read_string("firmware", cam.device.firmware);
+    dev.read_string("serial", cam.device.serial);
+    dev.finish();
+  }
+  // A scene camera is also a scenario camera (ptzcov simulate --scene): those fields are the
+  // scenario parser's to check.
+  for (const char* scenario_field : {"R", "kappa", "sigma", "lambda", "limits"})
+    (void)c.find(scenario_field);
+  c.finish();
   cam.initial = drivers::to_native(cam.cal, cam.direction, cam.half_angle);
   return cam;
 }
 
-Tag parse_tag(const json& t, const std::string& w) {
+Tag parse_tag(const json& doc, const std::string& w) {
+  f::Object t(doc, w);
   Tag tag;
-  const std::string family = text(t, "family", w, "tag36h11");
-  if (family != "tag36h11") fail(w + ".family", "only tag36h11 is supported");
-  const auto& id = member(t, "id", w);
+  std::string family = "tag36h11";
+  t.read_string("family", family);
+  if (family != "tag36h11") throw SceneError(t.path_of("family"), "only tag36h11 is supported");
+  const json& id = t.at("id");
   if (!id.is_number_integer() || id.get<long long>() < 0 || id.get<long long>() >= 587) {
-    fail(w + ".id", "must be an integer in 0..586 (tag36h11)");
+    throw SceneError(t.path_of("id"), "must be an integer in 0..586 (tag36h11)");
   }
   tag.id = static_cast<int>(id.get<long long>());
-  tag.size = positive(t, "size_m", w);
-  tag.position = drivers::json_vec3(member(t, "position", w), w + ".position");
-  tag.rotation = t.contains("rotation")
-                     ? drivers::rotation_from_json(t["rotation"], w + ".rotation")
+  tag.size = t.positive("size_m");
+  tag.position = t.vec3("position");
+  tag.rotation = t.has("rotation")
+                     ? drivers::rotation_from_json(t.at("rotation"), t.path_of("rotation"))
                      : Eigen::Matrix3d::Identity();
+  t.finish();
   return tag;
 }
 
 }  // namespace
 
 Scene parse_scene(const json& j) {
-  if (!j.is_object()) fail("(root)", "must be an object");
+  f::Object root(j, "");
   Scene s;
-  try {
-    parse_environment(j, s);
-    const auto& cams = member(j, "cameras", "");
-    if (!cams.is_array() || cams.empty()) fail("cameras", "must be a non-empty array");
-    std::set<std::string> ids;
-    for (std::size_t i = 0; i < cams.size(); ++i) {
-      const std::string w = "cameras[" + std::to_string(i) + "]";
-      s.cameras.push_back(parse_camera(cams[i], w, s));
-      if (!ids.insert(s.cameras.back().id).second) fail(w + ".id", "duplicate id");
-    }
-    if (j.contains("tags")) {
-      const auto& tags = j["tags"];
-      if (!tags.is_array()) fail("tags", "must be an array");
-      for (std::size_t i = 0; i < tags.size(); ++i) {
-        s.tags.push_back(parse_tag(tags[i], "tags[" + std::to_string(i) + "]"));
-      }
-    }
-  } catch (const CalibrationJsonError& e) {
-    throw SceneError(e.what());
+  parse_environment(root, s);
+  const json& cams = root.at("cameras");
+  if (!cams.is_array() || cams.empty()) throw SceneError("cameras", "must be a non-empty array");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    const std::string w = f::index("cameras", i);
+    s.cameras.push_back(parse_camera(cams[i], w, s));
+    if (!ids.insert(s.cameras.back().id).second) throw SceneError(w + ".id", "duplicate id");
   }
+  if (const json* tags = root.find("tags")) {
+    f::array(*tags, "tags");
+    for (std::size_t i = 0; i < tags->size(); ++i)
+      s.tags.push_back(parse_tag((*tags)[i], f::index("tags", i)));
+  }
+  // Other top-level members (a comment) are not refused, as in a scenario file.
   return s;
 }
 
 Scene load_scene(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open");
+  if (!in) throw SceneError(path, "cannot open");
   std::stringstream buf;
   buf << in.rdbuf();
-  json j = json::parse(buf.str(), nullptr, false);
-  if (j.is_discarded()) throw SceneError(path + ": not valid JSON");
-  return parse_scene(j);
+  return parse_scene(f::parse(buf.str(), path));
 }
 
 }  // namespace ptzcov::camsim

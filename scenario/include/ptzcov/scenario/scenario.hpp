@@ -11,19 +11,12 @@
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/site.hpp"
+#include "ptzcov/fields/field_error.hpp"
 
 namespace ptzcov::scenario {
 
 // A rejected input: `field` is a JSON path such as "cameras[2].direction".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(std::string field, const std::string& reason)
-      : std::runtime_error(field + ": " + reason), field_(std::move(field)) {}
-  const std::string& field() const noexcept { return field_; }
-
- private:
-  std::string field_;
-};
+using ScenarioError = fields::FieldError;
 
 struct Scenario {
   coverage::Site site;

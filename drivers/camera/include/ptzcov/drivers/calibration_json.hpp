@@ -5,8 +5,8 @@
 //    "tilt":  {"native": [-1, 1], "angle_deg": [-90, 0]},
 //    "zoom":  {"table": [[native_zoom, alpha_deg], ...]}}
 //
-// Angles are degrees in JSON, radians in memory. Errors throw CalibrationJsonError whose
-// message is "<field path>: <reason>", the path prefixed by the caller's `where`.
+// Angles are degrees in JSON, radians in memory. Errors throw fields::FieldError naming the
+// field, its path prefixed by the caller's `where`; unknown members are refused.
 #pragma once
 
 #include <stdexcept>
@@ -15,18 +15,16 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::drivers {
 
-struct CalibrationJsonError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using CalibrationJsonError = fields::FieldError;
 
-// Building blocks, shared with the scene parser.
-double json_number(const nlohmann::json& obj, const char* key, const std::string& where);
-Eigen::Vector3d json_vec3(const nlohmann::json& value, const std::string& where);
+// Building blocks, shared with the scene parser. axis_from_json reads "native" and "angle_deg"
+// and leaves the object open for the caller's own members (a scene's speed).
 Eigen::Matrix3d rotation_from_json(const nlohmann::json& value, const std::string& where);
-AxisMap axis_from_json(const nlohmann::json& value, const std::string& where);
+AxisMap axis_from_json(fields::Object& axis);
 ZoomTable zoom_table_from_json(const nlohmann::json& value, const std::string& where);
 
 // Parses and validates (validate() errors come back under `where`).

@@ -10,13 +10,12 @@
 
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
+#include "ptzcov/fields/field_error.hpp"
 
 namespace ptzcov::camsim {
 
 // "<field path>: <reason>", e.g. "cameras[1].zoom.speed_native_s: must be > 0".
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using SceneError = fields::FieldError;
 
 inline constexpr const char* kGenericPanTiltSpace =
     "http://www.onvif.org/ver10/tptz/PanTiltSpaces/PositionGenericSpace";
