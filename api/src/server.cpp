@@ -117,9 +117,11 @@ void Server::start() {
     if (endpoints.empty()) throw std::runtime_error("no address");
     m.listener = std::make_shared<Listener>(m.ioc, endpoints.begin()->endpoint(), m.state);
   } catch (const boost::system::system_error& e) {
-    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " + e.code().message());
+    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " +
+                             e.code().message());
   } catch (const std::exception& e) {
-    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " + e.what());
+    throw std::runtime_error("cannot listen on " + where(m.options.host, m.options.port) + ": " +
+                             e.what());
   }
   m.port = m.listener->port();
   m.started = true;
@@ -138,8 +140,7 @@ void Server::start() {
     });
   }
   daemon::log_debug("api: " + std::string("listening on ") +
-                    (m.state->tls ? "https://" : "http://") +
-                    where(m.options.host, m.port));
+                    (m.state->tls ? "https://" : "http://") + where(m.options.host, m.port));
 }
 
 unsigned short Server::port() const {

@@ -20,7 +20,7 @@ namespace ptzcov::api {
 // web_root, whose empty value here means no static files: 404), plus what only the server sets.
 struct ServerOptions : daemon::ApiConfig {
   int threads = 2;                // I/O threads, and as many for the handlers
-  std::size_t ws_max_queue = 64;         // a WebSocket client with more messages unsent is dropped
+  std::size_t ws_max_queue = 64;  // a WebSocket client with more messages unsent is dropped
   // SO_SNDBUF of stream connections. Fixed rather than autotuned (up to 4 MiB on Linux) so that a
   // stalled client holds little kernel memory and reaches ws_max_queue soon; 0: kernel default.
   int ws_send_buffer_bytes = 256 << 10;
