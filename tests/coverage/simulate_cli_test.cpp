@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -200,6 +202,124 @@ TEST(SimulateCli, RejectsBadOptions) {
     EXPECT_TRUE(r.out.empty());
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+}
+
+// What a camsim scene's camera can reach, read straight from its JSON (degrees): the lens's
+// half-angles and, for the level mounts these tests use, pan about z from +x and tilt as the
+// elevation.
+struct Reach {
+  double alpha_lo, alpha_hi, pan_lo, pan_hi, tilt_lo, tilt_hi;
+};
+
+std::vector<Reach> reach_of(const json& scene) {
+  std::vector<Reach> out;
+  for (const json& c : scene.at("cameras")) {
+    for (const char* axis : {"yaw_deg", "pitch_deg", "roll_deg"})
+      EXPECT_EQ(c["mount"].value(axis, 0.0), 0.0) << "these checks assume a level mount";
+    const json& pan = c["pan"]["angle_deg"];
+    const json& tilt = c["tilt"]["angle_deg"];
+    out.push_back({c["lens"]["tele_vfov_deg"].get<double>() / 2,
+                   c["lens"]["wide_vfov_deg"].get<double>() / 2,
+                   std::min(pan[0].get<double>(), pan[1].get<double>()),
+                   std::max(pan[0].get<double>(), pan[1].get<double>()),
+                   std::min(tilt[0].get<double>(), tilt[1].get<double>()),
+                   std::max(tilt[0].get<double>(), tilt[1].get<double>())});
+  }
+  return out;
+}
+
+// The poses of the trajectory that the scene's cameras cannot take, one line each.
+std::vector<std::string> out_of_reach(const json& scene, const json& trajectory) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  constexpr double kSlackDeg = 1e-6;
+  const auto reach = reach_of(scene);
+  std::vector<std::string> problems;
+  const auto check = [&](double x, double lo, double hi, const std::string& what) {
+    if (x < lo - kSlackDeg || x > hi + kSlackDeg) {
+      problems.push_back(what + " " + std::to_string(x) + " outside [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+    }
+  };
+  for (const json& point : trajectory) {
+    for (std::size_t i = 0; i < reach.size(); ++i) {
+      const json& c = point["cameras"][i];
+      const Reach& r = reach[i];
+      const std::string where = "iteration " + std::to_string(point["iteration"].get<int>()) + " " +
+                                c["id"].get<std::string>();
+      check(c["half_angle_deg"].get<double>(), r.alpha_lo, r.alpha_hi, where + " half-angle");
+      const json& d = c["direction"];
+      const double x = d[0].get<double>(), y = d[1].get<double>(), z = d[2].get<double>();
+      check(std::atan2(z, std::hypot(x, y)) * kDeg, r.tilt_lo, r.tilt_hi, where + " tilt");
+      if (r.pan_hi - r.pan_lo < 360.0) {
+        check(std::atan2(y, x) * kDeg, r.pan_lo, r.pan_hi, where + " pan");
+      }
+    }
+  }
+  return problems;
+}
+
+std::string first_of(const std::vector<std::string>& problems) {
+  return problems.empty()
+             ? ""
+             : problems.front() + " (and " + std::to_string(problems.size() - 1) + " more)";
+}
+
+json demo_scene() {
+  return json::parse(slurp(test::demo_scene_path()));
+}
+
+// The demo room as camsim serves it: lenses that stop at 14 degrees. The offline prediction
+// must be one these cameras can reach, from the pose they start in.
+TEST(SimulateCli, SceneCamerasKeepTheirLensAndMountLimits) {
+  const json scene = demo_scene();
+  const Outcome r = run({test::demo_scene_path(), "--scene", "--iterations", "100"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json trajectory = json::parse(r.out).at("trajectory");
+  ASSERT_EQ(trajectory.size(), 101u);
+  const auto problems = out_of_reach(scene, trajectory);
+  EXPECT_TRUE(problems.empty()) << first_of(problems);
+  // The law wants wider views than the lenses give: some camera ends at its wide end.
+  double widest = 0.0;
+  for (const json& c : trajectory.back()["cameras"])
+    widest = std::max(widest, c["half_angle_deg"].get<double>());
+  EXPECT_NEAR(widest, reach_of(scene)[0].alpha_hi, 1e-9);
+}
+
+// Narrower ranges than the demo's: the scene's initial view is out of reach (half-angle 14 on a
+// 10-degree lens, tilts above -60), so the cameras start from the nearest reachable pose, as
+// camsim does, and every step stays within pan [-10, 10] and tilt [-80, -60].
+TEST(SimulateCli, SceneCamerasStartFromTheirReachableInitialPose) {
+  json scene = demo_scene();
+  for (json& c : scene["cameras"]) {
+    c["pan"]["angle_deg"] = {-10, 10};
+    c["tilt"]["angle_deg"] = {-80, -60};
+    c["lens"]["wide_vfov_deg"] = 20;
+  }
+  const std::string path = write_scenario("narrow-scene.json", scene.dump());
+  const Outcome r = run({path, "--scene", "--iterations", "30"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json trajectory = json::parse(r.out).at("trajectory");
+  const auto problems = out_of_reach(scene, trajectory);
+  EXPECT_TRUE(problems.empty()) << first_of(problems);
+  for (const json& c : trajectory[0]["cameras"]) {
+    EXPECT_NEAR(c["half_angle_deg"].get<double>(), 10.0, 1e-9) << c["id"];
+  }
+  // cam2 looks along (2.5, 0, -3.85) in the scene, 57 degrees down: it starts at -60.
+  const json& d = trajectory[0]["cameras"][1]["direction"];
+  EXPECT_NEAR(std::atan2(d[2].get<double>(), std::hypot(d[0].get<double>(), d[1].get<double>())) *
+                  180.0 / std::numbers::pi,
+              -60.0, 1e-6);
+}
+
+// A scene camera the simulator cannot model is refused by camsim's parser, naming the field.
+TEST(SimulateCli, SceneWithABadLensIsRefusedNamingTheField) {
+  json scene = demo_scene();
+  scene["cameras"][2]["lens"]["tele_vfov_deg"] = 40;
+  const Outcome r = run({write_scenario("bad-lens.json", scene.dump()), "--scene"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("cameras[2].lens.tele_vfov_deg"), std::string::npos) << r.err;
 }
 
 TEST(SimulateCli, CellBudgetFlagRaisesTheLimit) {

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <thread>
 
@@ -69,6 +70,34 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
         1.0, offline.back().cameras[i].direction.dot(reports.back().cameras[i].direction)));
     EXPECT_LT(angle * 180 / M_PI, 0.05) << loop.config().cameras[i].id;
   }
+
+  // `ptzcov simulate --scene` on the same room models the same cameras: it starts where the
+  // live network starts, and its prediction is the live rest. The loop stops once every step is
+  // under its 0.25-degree tolerance while the offline law runs its 100 iterations on, so the
+  // rest agrees to what that tail adds: H to 0.1 %, poses to half a degree.
+  const test::Outcome cli =
+      test::run({PTZCOV_BIN, "simulate", kScene, "--scene", "--iterations", "100"});
+  ASSERT_EQ(cli.code, 0) << cli.err;
+  const nlohmann::json predicted = nlohmann::json::parse(cli.out).at("trajectory");
+  const double h_start = reports.front().H, h_rest = reports.back().H;
+  EXPECT_NEAR(predicted.front()["H"].get<double>(), h_start, 1e-6 * h_start);
+  EXPECT_NEAR(predicted.back()["H"].get<double>(), h_rest, 1e-3 * h_rest);
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    const auto& live = reports.back().cameras[i];
+    const nlohmann::json& cam = predicted.back()["cameras"][i];
+    ASSERT_EQ(cam["id"], live.id);
+    EXPECT_NEAR(cam["half_angle_deg"].get<double>(), live.half_angle * 180 / M_PI, 0.5) << live.id;
+    const Eigen::Vector3d v(cam["direction"][0].get<double>(), cam["direction"][1].get<double>(),
+                            cam["direction"][2].get<double>());
+    const double angle = std::acos(std::min(1.0, v.normalized().dot(live.direction)));
+    EXPECT_LT(angle * 180 / M_PI, 0.5) << live.id;
+    std::printf("%s: half-angle offline %.2f, live %.2f degrees; directions %.3f degrees apart\n",
+                live.id.c_str(), cam["half_angle_deg"].get<double>(), live.half_angle * 180 / M_PI,
+                angle * 180 / M_PI);
+  }
+  std::printf("offline: H %.4f -> %.4f after 100; live: H %.4f -> %.4f at rest after %zu\n",
+              predicted.front()["H"].get<double>(), predicted.back()["H"].get<double>(), h_start,
+              h_rest, reports.size());
 }
 
 // A camera whose simulator is killed goes offline at the next iteration (within its I/O
