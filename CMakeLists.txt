@@ -36,6 +36,7 @@ if(PTZCOV_BUILD_DRIVERS)
     add_subdirectory(packaging)
   endif()
 endif()
+add_subdirectory(tools/args)
 add_subdirectory(tools/ptzcov)
 
 if(PTZCOV_BUILD_TESTS)

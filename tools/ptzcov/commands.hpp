@@ -2,15 +2,12 @@
 // the process exit code.
 #pragma once
 
-#include <span>
-#include <string_view>
+#include "ptzcov/cli/args.hpp"
 
 namespace ptzcov::cli {
 
-using Args = std::span<const std::string_view>;
-
 int run_simulate(Args args);
 int run_camsim(Args args);  // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
-int run_probe(Args args);  // tools/ptzcov/probe.cpp: query one ONVIF camera
+int run_probe(Args args);   // tools/ptzcov/probe.cpp: query one ONVIF camera
 
 }  // namespace ptzcov::cli

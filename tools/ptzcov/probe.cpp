@@ -4,8 +4,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "args.hpp"
 #include "commands.hpp"
+#include "ptzcov/cli/args.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 
 namespace ptzcov::cli {

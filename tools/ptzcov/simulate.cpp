@@ -9,8 +9,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "args.hpp"
 #include "commands.hpp"
+#include "ptzcov/cli/args.hpp"
 #include "ptzcov/coverage/engine.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/render/render.hpp"
@@ -55,10 +55,10 @@ int fail(const std::string& message) {
 
 int run_simulate(Args args) {
   try {
-    const ArgReader reader(
-        args,
-        {"--iterations", "--law", "--dt", "--kv", "--ka", "--render", "--max-cells", "--threads", "--render-width"},
-        {"--help", "-h", "--scene"});
+    const ArgReader reader(args,
+                           {"--iterations", "--law", "--dt", "--kv", "--ka", "--render",
+                            "--max-cells", "--threads", "--render-width"},
+                           {"--help", "-h", "--scene"});
     if (reader.has("--help") || reader.has("-h")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -90,7 +90,8 @@ int run_simulate(Args args) {
     parse.allow_unknown_camera_fields = reader.has("--scene");
     const int threads = static_cast<int>(reader.integer("--threads", 1, 256).value_or(0));
     const auto render_path = reader.value("--render");
-    const int render_width = static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
+    const int render_width =
+        static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
 
     const scenario::Scenario sc =
         scenario::parse_scenario_text(read_file(reader.positional()[0]), parse);

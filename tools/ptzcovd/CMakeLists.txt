@@ -1,8 +1,7 @@
 # ptzcovd: the coverage service (daemon + api), run in the foreground under systemd.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-add_executable(ptzcovd main.cpp options.cpp systemd.cpp ${PROJECT_SOURCE_DIR}/tools/ptzcov/args.cpp)
-target_include_directories(ptzcovd PRIVATE ${PROJECT_SOURCE_DIR}/tools/ptzcov)
-target_link_libraries(ptzcovd PRIVATE ptzcov_flags ptzcov_daemon ptzcov_api PkgConfig::SYSTEMD)
+add_executable(ptzcovd main.cpp options.cpp systemd.cpp)
+target_link_libraries(ptzcovd PRIVATE ptzcov_flags ptzcov_cli_args ptzcov_daemon ptzcov_api PkgConfig::SYSTEMD)
 install(TARGETS ptzcovd RUNTIME DESTINATION sbin)
 target_compile_definitions(ptzcovd PRIVATE PTZCOV_VERSION="${PROJECT_VERSION}")

@@ -15,9 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "args.hpp"
 #include "options.hpp"
 #include "ptzcov/api/server.hpp"
+#include "ptzcov/cli/args.hpp"
 #include "ptzcov/daemon/config.hpp"
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/service.hpp"

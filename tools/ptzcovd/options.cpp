@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cstdlib>
 
-#include "args.hpp"
+#include "ptzcov/cli/args.hpp"
 
 namespace ptzcov::daemon_cli {
 

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "commands.hpp"
+#include "ptzcov/cli/args.hpp"
 
 namespace ptzcov::daemon_cli {
 

@@ -1,4 +1,5 @@
-#include "args.hpp"
+// ArgReader: flags with values, boolean flags and positionals, each misuse a UsageError.
+#include "ptzcov/cli/args.hpp"
 
 #include <algorithm>
 #include <charconv>

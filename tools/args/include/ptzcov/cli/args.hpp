@@ -3,14 +3,16 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "commands.hpp"
-
 namespace ptzcov::cli {
+
+// A command's arguments, after its name.
+using Args = std::span<const std::string_view>;
 
 // A usage error: the message names the option and the reason; the command exits 2.
 class UsageError : public std::runtime_error {
