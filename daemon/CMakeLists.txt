@@ -5,4 +5,4 @@ add_library(ptzcov_daemon
   src/tokens.cpp src/density_book.cpp src/state_document.cpp src/service.cpp src/service_loop.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif
-                                    PRIVATE ptzcov_flags ptzcov_scenario ptzcov_render ptzcov_soap)
+                                    PRIVATE ptzcov_flags ptzcov_camera_model ptzcov_scenario ptzcov_render ptzcov_soap)

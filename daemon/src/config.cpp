@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -304,20 +303,6 @@ DaemonConfig load_config_file(const std::string& path, std::int64_t max_cells) {
         std::vector<ConfigProblem>{{path, std::string("malformed JSON: ") + e.what()}});
   }
   return parse_config(doc, max_cells);
-}
-
-coverage::CameraLimits limits_of(const drivers::Calibration& cal) {
-  coverage::CameraLimits limits;
-  coverage::PanTiltLimit pt;
-  pt.frame = cal.mount;  // columns: forward (pan 0), left, up (the pan axis)
-  pt.pan_min = cal.pan.angle_lo();
-  pt.pan_max = cal.pan.angle_hi();
-  pt.tilt_min = std::max(cal.tilt.angle_lo(), -std::numbers::pi / 2);
-  pt.tilt_max = std::min(cal.tilt.angle_hi(), std::numbers::pi / 2);
-  limits.direction = pt;
-  limits.alpha_min = cal.zoom.alpha_lo();
-  limits.alpha_max = cal.zoom.alpha_hi();
-  return limits;
 }
 
 }  // namespace ptzcov::daemon

@@ -8,6 +8,7 @@
 
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 
 namespace ptzcov::daemon {
 namespace {
@@ -93,14 +94,7 @@ IterationReport ControlLoop::step() {
     r.native = link.reading()->pose;
     r.direction = pose.v;
     r.half_angle = pose.alpha;
-    coverage::Camera& cam = cameras.emplace_back();
-    cam.position = cal.position;
-    cam.direction = pose.v.normalized();
-    cam.half_angle = std::clamp(pose.alpha, 1e-6, std::numbers::pi / 2 - 1e-6);
-    cam.params = link.config().params;
-    cam.limits = limits_of(cal);
-    cam.limits.alpha_min = std::min(cam.limits.alpha_min, cam.half_angle);
-    cam.limits.alpha_max = std::max(cam.limits.alpha_max, cam.half_angle);
+    cameras.push_back(drivers::model_camera(cal, pose, link.config().params));
     online.push_back(i);
     report.model_camera_ids.push_back(r.id);
   }

@@ -6,3 +6,9 @@ add_library(ptzcov_camera
   src/calibration_json.cpp)
 target_include_directories(ptzcov_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptzcov_camera PUBLIC ptzcov_flags Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The calibration in the coverage core's types (limits, a pose as a core camera): what the
+# daemon's loop and the offline simulator share, so both model the same cameras. A target of
+# its own so that the drivers, which need only the calibration, stay free of the core.
+add_library(ptzcov_camera_model src/camera_model.cpp)
+target_link_libraries(ptzcov_camera_model PUBLIC ptzcov_camera ptzcov_coverage PRIVATE ptzcov_flags)

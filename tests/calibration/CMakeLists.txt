@@ -1,4 +1,6 @@
-# Calibration property tests: seeded random poses, round trips and nearest-reachable clamps.
-add_executable(calibration_tests calibration_test.cpp calibration_json_test.cpp)
-target_link_libraries(calibration_tests PRIVATE ptzcov_flags ptzcov_camera GTest::gtest_main)
+# Calibration property tests: seeded random poses, round trips and nearest-reachable clamps, and
+# the calibration as the coverage core sees it.
+add_executable(calibration_tests calibration_test.cpp calibration_json_test.cpp
+                                 camera_model_test.cpp random_calibration.cpp)
+target_link_libraries(calibration_tests PRIVATE ptzcov_flags ptzcov_camera_model GTest::gtest_main)
 gtest_discover_tests(calibration_tests TEST_PREFIX "calibration." DISCOVERY_TIMEOUT 30)

@@ -4,13 +4,10 @@
 
 #include <cstdio>
 #include <fstream>
-#include <numbers>
 
 #include <nlohmann/json.hpp>
 
-#include "ptzcov/coverage/limits.hpp"
 #include "ptzcov/daemon/config.hpp"
-#include "ptzcov/drivers/calibration.hpp"
 
 namespace ptzcov {
 namespace {
@@ -119,27 +116,6 @@ TEST(Config, TwoDimensionalEnvironmentIsRejected) {
   json c = valid();
   c["environment"] = {{"min", {0, 0}}, {"max", {1, 1}}, {"resolution", {4, 4}}};
   EXPECT_THROW(daemon::parse_config(c), daemon::ConfigError);
-}
-
-// The core's limits from a calibration allow exactly the directions the calibration reaches.
-TEST(Config, LimitsFollowTheCalibration) {
-  const auto config = daemon::parse_config(valid());
-  const auto& cal = config.cameras[1].calibration;
-  const auto limits = daemon::limits_of(cal);
-  EXPECT_NEAR(limits.alpha_min, 2.5 * std::numbers::pi / 180, 1e-12);
-  EXPECT_NEAR(limits.alpha_max, 25 * std::numbers::pi / 180, 1e-12);
-  for (double pan = 0.0; pan <= 1.0; pan += 0.125) {
-    for (double tilt = 0.0; tilt <= 1.0; tilt += 0.125) {
-      const Eigen::Vector3d v = drivers::direction(cal, pan, tilt);
-      const Eigen::VectorXd clamped = coverage::clamp_direction(limits.direction, v);
-      EXPECT_LT((clamped - v).norm(), 1e-9) << pan << " " << tilt;
-    }
-  }
-  // Looking up (tilt above -10 degrees) is out of reach: the clamp lands on the tilt limit.
-  const Eigen::Vector3d up = cal.mount * Eigen::Vector3d(0.0, 0.0, 1.0);
-  const auto pt = coverage::to_pan_tilt(std::get<coverage::PanTiltLimit>(limits.direction),
-                                        coverage::clamp_direction(limits.direction, up));
-  EXPECT_NEAR(pt.tilt, -10 * std::numbers::pi / 180, 1e-9);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 #include "ptzcov/test/camsim_process.hpp"
 
 namespace ptzcov {
@@ -58,7 +59,7 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
     c.direction = reports.front().cameras[i].direction;
     c.half_angle = reports.front().cameras[i].half_angle;
     c.params = loop.config().cameras[i].params;
-    c.limits = daemon::limits_of(cal);
+    c.limits = drivers::limits_of(cal);
     cams.push_back(c);
   }
   coverage::Engine engine;
@@ -71,33 +72,43 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
     EXPECT_LT(angle * 180 / M_PI, 0.05) << loop.config().cameras[i].id;
   }
 
-  // `ptzcov simulate --scene` on the same room models the same cameras: it starts where the
-  // live network starts, and its prediction is the live rest. The loop stops once every step is
-  // under its 0.25-degree tolerance while the offline law runs its 100 iterations on, so the
-  // rest agrees to what that tail adds: H to 0.1 %, poses to half a degree.
+  // `ptzcov simulate --scene` on the same room file models the same cameras: its trajectory is
+  // the live network's, iteration by iteration, up to the rest.
   const test::Outcome cli =
       test::run({PTZCOV_BIN, "simulate", kScene, "--scene", "--iterations", "100"});
   ASSERT_EQ(cli.code, 0) << cli.err;
   const nlohmann::json predicted = nlohmann::json::parse(cli.out).at("trajectory");
-  const double h_start = reports.front().H, h_rest = reports.back().H;
-  EXPECT_NEAR(predicted.front()["H"].get<double>(), h_start, 1e-6 * h_start);
-  EXPECT_NEAR(predicted.back()["H"].get<double>(), h_rest, 1e-3 * h_rest);
-  for (std::size_t i = 0; i < cams.size(); ++i) {
-    const auto& live = reports.back().cameras[i];
-    const nlohmann::json& cam = predicted.back()["cameras"][i];
-    ASSERT_EQ(cam["id"], live.id);
-    EXPECT_NEAR(cam["half_angle_deg"].get<double>(), live.half_angle * 180 / M_PI, 0.5) << live.id;
-    const Eigen::Vector3d v(cam["direction"][0].get<double>(), cam["direction"][1].get<double>(),
-                            cam["direction"][2].get<double>());
-    const double angle = std::acos(std::min(1.0, v.normalized().dot(live.direction)));
-    EXPECT_LT(angle * 180 / M_PI, 0.5) << live.id;
-    std::printf("%s: half-angle offline %.2f, live %.2f degrees; directions %.3f degrees apart\n",
-                live.id.c_str(), cam["half_angle_deg"].get<double>(), live.half_angle * 180 / M_PI,
-                angle * 180 / M_PI);
+  ASSERT_EQ(predicted.size(), 101u);
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const nlohmann::json& point = predicted[k];  // report k is measured at the k-th pose
+    EXPECT_NEAR(point["H"].get<double>(), reports[k].H, 1e-6 * reports[k].H) << "iteration " << k;
+    for (std::size_t i = 0; i < cams.size(); ++i) {
+      const auto& live = reports[k].cameras[i];
+      const nlohmann::json& cam = point["cameras"][i];
+      ASSERT_EQ(cam["id"], live.id);
+      EXPECT_NEAR(cam["half_angle_deg"].get<double>(), live.half_angle * 180 / M_PI, 0.05)
+          << live.id << " at iteration " << k;
+      const Eigen::Vector3d v(cam["direction"][0].get<double>(), cam["direction"][1].get<double>(),
+                              cam["direction"][2].get<double>());
+      EXPECT_LT(std::acos(std::min(1.0, v.normalized().dot(live.direction))) * 180 / M_PI, 0.05)
+          << live.id << " at iteration " << k;
+    }
   }
-  std::printf("offline: H %.4f -> %.4f after 100; live: H %.4f -> %.4f at rest after %zu\n",
-              predicted.front()["H"].get<double>(), predicted.back()["H"].get<double>(), h_start,
-              h_rest, reports.size());
+  // The loop rests once every step is under its 0.25-degree tolerance; the law run on creeps a
+  // little further uphill (on this room under 1 % of H in 100 iterations), on the same lenses.
+  const double h_rest = reports.back().H, h_run_on = predicted.back()["H"].get<double>();
+  EXPECT_GE(h_run_on, h_rest * (1 - 1e-9));
+  EXPECT_LT(h_run_on, h_rest * 1.01);
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    EXPECT_NEAR(predicted.back()["cameras"][i]["half_angle_deg"].get<double>(),
+                reports.back().cameras[i].half_angle * 180 / M_PI, 0.05)
+        << reports.back().cameras[i].id;
+  }
+  std::printf(
+      "live: H %.4f -> %.4f, at rest after %zu iterations; offline: H %.4f at %zu, "
+      "%.4f after 100\n",
+      reports.front().H, h_rest, reports.size(), predicted[reports.size() - 1]["H"].get<double>(),
+      reports.size() - 1, h_run_on);
 }
 
 // A camera whose simulator is killed goes offline at the next iteration (within its I/O

@@ -5,7 +5,7 @@ if(NOT TARGET ptzcovd)
 endif()
 find_package(Boost 1.81 REQUIRED)
 add_executable(ptzcovd_tests daemon_client.cpp ptzcovd_test.cpp lifecycle_test.cpp)
-target_link_libraries(ptzcovd_tests PRIVATE ptzcov_flags ptzcov_test_support ptzcov_daemon ptzcov_onvif
+target_link_libraries(ptzcovd_tests PRIVATE ptzcov_flags ptzcov_test_support ptzcov_daemon ptzcov_camera_model ptzcov_onvif
                                             Boost::headers Threads::Threads GTest::gtest_main)
 target_compile_definitions(ptzcovd_tests PRIVATE
   PTZCOV_BIN="$<TARGET_FILE:ptzcov>"

@@ -9,6 +9,7 @@
 #include "daemon_client.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/config.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 
 namespace ptzcov {
 namespace {
@@ -74,7 +75,7 @@ TEST(Ptzcovd, ConvergesWhereTheOfflineLawPredicts) {
     c.direction = vec(measured["direction"]).normalized();
     c.half_angle = measured["half_angle_deg"].get<double>() * std::numbers::pi / 180.0;
     c.params = config.cameras[i].params;
-    c.limits = daemon::limits_of(config.cameras[i].calibration);
+    c.limits = drivers::limits_of(config.cameras[i].calibration);
     cams.push_back(c);
   }
   coverage::Engine engine;

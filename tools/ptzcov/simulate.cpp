@@ -9,10 +9,14 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "ptzcov/camsim/scene.hpp"
 #include "ptzcov/cli/args.hpp"
 #include "ptzcov/coverage/engine.hpp"
 #include "ptzcov/coverage/laws.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 #include "ptzcov/render/render.hpp"
 #include "ptzcov/scenario/result.hpp"
 #include "ptzcov/scenario/scenario.hpp"
@@ -34,8 +38,10 @@ constexpr const char* kUsage =
     "  --render-width PX  picture width (default 800)\n"
     "  --max-cells N    cell budget (default 50000000)\n"
     "  --threads N      worker threads (default: one per core; results do not depend on it)\n"
-    "  --scene          the input is a camsim scene: its cameras' extra fields (mount, lens,\n"
-    "                   ranges, credentials) are ignored instead of rejected\n";
+    "  --scene          the input is a camsim scene (checked as camsim checks it): each camera\n"
+    "                   is the one camsim serves, limited by its lens and pan/tilt ranges (not\n"
+    "                   by a 'limits' field) and starting from the reachable pose nearest its\n"
+    "                   view\n";
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -44,6 +50,18 @@ std::string read_file(const std::string& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw scenario::ScenarioError(path, "read error");
   return buffer.str();
+}
+
+// A camsim scene's cameras as ptzcovd models them on camsim: the calibration camsim builds
+// from the scene, read through the daemon's own mapping, starting where camsim starts them.
+void model_scene_cameras(const std::string& text, scenario::Scenario& sc) {
+  const camsim::Scene scene = camsim::parse_scene(nlohmann::json::parse(text));
+  for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
+    const camsim::SimCamera& sim = scene.cameras.at(i);  // both parsers keep the file's order
+    if (sim.id != sc.ids[i]) throw std::logic_error("scene and scenario cameras out of order");
+    sc.cameras[i] = drivers::model_camera(sim.cal, drivers::to_model(sim.cal, sim.initial),
+                                          sc.cameras[i].params);
+  }
 }
 
 int fail(const std::string& message) {
@@ -93,8 +111,9 @@ int run_simulate(Args args) {
     const int render_width =
         static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
 
-    const scenario::Scenario sc =
-        scenario::parse_scenario_text(read_file(reader.positional()[0]), parse);
+    const std::string text = read_file(reader.positional()[0]);
+    scenario::Scenario sc = scenario::parse_scenario_text(text, parse);
+    if (reader.has("--scene")) model_scene_cameras(text, sc);
     coverage::Engine engine({.threads = threads});
     const bool show_progress = isatty(STDERR_FILENO) == 1 && options.iterations >= 10;
     if (show_progress) {
@@ -118,6 +137,8 @@ int run_simulate(Args args) {
   } catch (const UsageError& e) {
     return fail(std::string(e.what()) + " (see ptzcov simulate --help)");
   } catch (const scenario::ScenarioError& e) {
+    return fail(e.what());
+  } catch (const camsim::SceneError& e) {
     return fail(e.what());
   } catch (const render::RenderError& e) {
     return fail(e.what());

@@ -82,8 +82,4 @@ DaemonConfig parse_config(const nlohmann::json& doc,
 DaemonConfig load_config_file(const std::string& path,
                               std::int64_t max_cells = coverage::Grid::kDefaultMaxCells);
 
-// The physical limits the core clamps targets to, from a camera's calibration: pan/tilt ranges
-// about the mount's axes and the zoom table's half-angle range.
-coverage::CameraLimits limits_of(const drivers::Calibration& calibration);
-
 }  // namespace ptzcov::daemon
