@@ -17,6 +17,7 @@
 #include "ptzcov/coverage/engine.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/drivers/camera_model.hpp"
+#include "ptzcov/fields/field_error.hpp"
 #include "ptzcov/render/render.hpp"
 #include "ptzcov/scenario/result.hpp"
 #include "ptzcov/scenario/scenario.hpp"
@@ -136,9 +137,7 @@ int run_simulate(Args args) {
     return 0;
   } catch (const UsageError& e) {
     return fail(std::string(e.what()) + " (see ptzcov simulate --help)");
-  } catch (const scenario::ScenarioError& e) {
-    return fail(e.what());
-  } catch (const camsim::SceneError& e) {
+  } catch (const fields::FieldError& e) {  // the scenario's, and a scene's
     return fail(e.what());
   } catch (const render::RenderError& e) {
     return fail(e.what());
