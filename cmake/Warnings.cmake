@@ -10,8 +10,23 @@ target_compile_options(ptzcov_flags INTERFACE
 if(PTZCOV_WERROR)
   target_compile_options(ptzcov_flags INTERFACE -Werror)
 endif()
-if(PTZCOV_SANITIZE)
+
+# PTZCOV_SANITIZE: OFF, "address,undefined" (ON means the same) or "thread". ThreadSanitizer
+# cannot share a binary with AddressSanitizer, hence one set per build directory.
+if(NOT DEFINED PTZCOV_SANITIZE OR PTZCOV_SANITIZE MATCHES "^(|OFF|off|NO|no|FALSE|false|0)$")
+  set(_ptzcov_sanitizers "")
+elseif(PTZCOV_SANITIZE MATCHES "^(ON|on|YES|yes|TRUE|true|1|address,undefined)$")
+  set(_ptzcov_sanitizers address,undefined)
+elseif(PTZCOV_SANITIZE STREQUAL "thread")
+  set(_ptzcov_sanitizers thread)
+else()
+  message(FATAL_ERROR "PTZCOV_SANITIZE=${PTZCOV_SANITIZE}: expected OFF, address,undefined (or ON) or thread")
+endif()
+if(_ptzcov_sanitizers STREQUAL "address,undefined")
   target_compile_options(ptzcov_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=undefined)
   target_link_options(ptzcov_flags INTERFACE -fsanitize=address,undefined)
+elseif(_ptzcov_sanitizers STREQUAL "thread")
+  target_compile_options(ptzcov_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(ptzcov_flags INTERFACE -fsanitize=thread)
 endif()
