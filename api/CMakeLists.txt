@@ -28,14 +28,15 @@ add_library(ptzcov_api STATIC
   src/metrics.cpp
   src/errors.cpp
   ${_openapi_cpp})
+# The installed dashboard's directory (kDefaultWebRoot) from the install prefix.
+configure_file(cmake/install_dirs.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/ptzcov/api/install_dirs.hpp
+               @ONLY)
 target_include_directories(ptzcov_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                             ${CMAKE_CURRENT_BINARY_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ptzcov_api
   PUBLIC ptzcov_daemon
   PRIVATE ptzcov_flags Boost::headers OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json
           Threads::Threads)
-# Asio's inlined executor comparisons trip GCC 12's flow-based -Wnull-dereference inside
-# boost/asio/detail (not our code), as in drivers/onvif and drivers/camsim.
-set_source_files_properties(src/server.cpp src/listener.cpp src/http_session.cpp
-                            src/websocket_session.cpp src/sessions.cpp
-                            PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+ptzcov_beast_sources(src/server.cpp src/listener.cpp src/http_session.cpp src/websocket_session.cpp
+                     src/sessions.cpp)

@@ -5,7 +5,7 @@ target_compile_definitions(coverage_bench PRIVATE
   PTZCOV_BENCH_SCENARIOS="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 # The WebSocket side of scripts/loadbench.sh: many stream clients on one io_context.
-if(TARGET ptzcovd)
+if(PTZCOV_BUILD_API)
   find_package(Boost 1.81 REQUIRED)
   add_executable(ws_load ws_load.cpp)
   target_link_libraries(ws_load PRIVATE ptzcov_flags Boost::headers Threads::Threads)

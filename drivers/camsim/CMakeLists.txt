@@ -24,5 +24,4 @@ target_link_libraries(ptzcov_camsim
   PUBLIC ptzcov_flags ptzcov_camera ptzcov_soap ${OpenCV_LIBS} nlohmann_json::nlohmann_json
          apriltag::apriltag apriltag::apriltag-utils
   PRIVATE Boost::headers Threads::Threads)
-# Asio's inlined executor comparisons trip GCC's -Wnull-dereference inside Boost itself.
-set_source_files_properties(src/server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+ptzcov_beast_sources(src/server.cpp)

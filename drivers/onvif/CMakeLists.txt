@@ -8,6 +8,4 @@ target_include_directories(ptzcov_onvif PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(ptzcov_onvif
   PUBLIC ptzcov_flags ptzcov_camera ptzcov_soap
   PRIVATE Boost::headers Threads::Threads)
-# Asio's scheduler trips GCC 12's flow-based -Wnull-dereference once inlined at -O2 (inside
-# boost/asio/detail, not our code); silence that one warning for the one Beast TU.
-set_source_files_properties(src/http_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+ptzcov_beast_sources(src/http_client.cpp)

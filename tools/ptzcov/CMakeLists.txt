@@ -1,10 +1,4 @@
 # ptzcov: the companion CLI (simulate, render; probe and camsim from the drivers).
-file(GLOB _ptzcov_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(ptzcov ${_ptzcov_sources})
-target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_scenario ptzcov_render)
-# Drivers' commands link their libraries here when they exist.
-foreach(_lib ptzcov_onvif ptzcov_camsim)
-  if(TARGET ${_lib})
-    target_link_libraries(ptzcov PRIVATE ${_lib})
-  endif()
-endforeach()
+add_executable(ptzcov main.cpp args.cpp simulate.cpp probe.cpp camsim.cpp)
+target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_scenario ptzcov_render ptzcov_onvif
+                                     ptzcov_camsim)
