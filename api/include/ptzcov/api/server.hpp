@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "ptzcov/api/install_dirs.hpp"  // kDefaultWebRoot
 #include "ptzcov/daemon/config.hpp"
 
 namespace ptzcov::daemon {
@@ -31,9 +32,6 @@ struct ServerOptions {
   // stalled client holds little kernel memory and reaches ws_max_queue soon; 0: kernel default.
   int ws_send_buffer_bytes = 256 << 10;
 };
-
-// The installed dashboard, used when the configuration names no web_root.
-inline constexpr const char* kDefaultWebRoot = "/usr/share/ptzcov/web";
 
 // The configuration's "api" section as server options (web_root defaults to kDefaultWebRoot).
 ServerOptions options_from(const daemon::ApiConfig& api);
