@@ -87,8 +87,9 @@ bool fully_visible(const SimCamera& cam, const NativePose& pose, const ptzcov::c
 }
 
 void save(const cv::Mat& image, const std::string& name) {
-  std::filesystem::create_directories(PTZCOV_TEST_OUTPUT_DIR);
-  cv::imwrite(std::string(PTZCOV_TEST_OUTPUT_DIR) + "/" + name + ".png", image);
+  const std::string dir = std::string(PTZCOV_TEST_OUTPUT) + "/camsim";
+  std::filesystem::create_directories(dir);
+  cv::imwrite(dir + "/" + name + ".png", image);
 }
 
 // Checks every fully visible tag is decoded at its projected centre; returns how many were.

@@ -1,12 +1,9 @@
 # Tests of ptzcovd's service layer.
-if(NOT TARGET ptzcov_daemon)
-  return()
-endif()
 add_executable(daemon_tests state_store_test.cpp config_test.cpp control_loop_test.cpp
   density_book_test.cpp tokens_test.cpp service_test.cpp)
 target_link_libraries(daemon_tests PRIVATE ptzcov_flags ptzcov_daemon ptzcov_test_support GTest::gtest_main)
-target_compile_definitions(daemon_tests PRIVATE
-  PTZCOV_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
-  PTZCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PTZCOV_BIN="$<TARGET_FILE:ptzcov>")
-gtest_discover_tests(daemon_tests DISCOVERY_TIMEOUT 60)
+ptzcov_test_paths(daemon_tests PROGRAMS ptzcov
+                  SOURCES state_store_test.cpp config_test.cpp control_loop_test.cpp service_test.cpp)
+# These start camsim processes.
+ptzcov_discover_tests(daemon_tests
+                      INTEGRATION_FILTER "ControlLoop.*:ServiceTest.*:Config.CamsimPrintedConfigParses")

@@ -2,5 +2,5 @@
 add_executable(test_soap
   test_crypto.cpp test_wsse.cpp test_http_digest.cpp test_xml.cpp test_envelope.cpp)
 target_link_libraries(test_soap PRIVATE ptzcov_flags ptzcov_soap GTest::gtest_main)
-target_compile_definitions(test_soap PRIVATE PTZCOV_SHARED_DIR="${PTZCOV_SHARED_DIR}")
-gtest_discover_tests(test_soap TEST_PREFIX "soap." DISCOVERY_TIMEOUT 30)
+ptzcov_test_paths(test_soap SOURCES test_xml.cpp test_envelope.cpp)  # through fixtures.hpp
+ptzcov_discover_tests(test_soap)
