@@ -11,9 +11,11 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 shared="${PTZCOV_SHARED_DIR:-$root/../shared}"
 build="${PTZCOV_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 
+source "$root/scripts/ccache.sh"
 cmake -S "$root/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo "${ccache_args[@]}" >/dev/null
 cmake --build "$build" -j2
+ccache_report
 
 # Seeds: every recorded SOAP reply, and challenge/credential headers covering each branch.
 seeds="$build/seeds"

@@ -2,7 +2,7 @@
 # Installs every Debian package ptzcov needs to build, test, benchmark and run (Debian 12).
 set -euo pipefail
 packages=(
-  build-essential cmake ninja-build pkg-config clang-format
+  build-essential cmake ninja-build pkg-config clang-format ccache
   libeigen3-dev
   libboost1.81-dev
   nlohmann-json3-dev
