@@ -29,4 +29,10 @@ if(_ptzcov_sanitizers STREQUAL "address,undefined")
 elseif(_ptzcov_sanitizers STREQUAL "thread")
   target_compile_options(ptzcov_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(ptzcov_flags INTERFACE -fsanitize=thread)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC warns that TSan does not model std::atomic_thread_fence, which Asio's fenced_block
+    # uses around every handler call (boost/asio/detail, not our code). The order between a
+    # handler and the thread that queued it comes from the scheduler's mutex, which TSan sees.
+    target_compile_options(ptzcov_flags INTERFACE -Wno-tsan)
+  endif()
 endif()
