@@ -9,8 +9,11 @@
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/site.hpp"
 
+// No clones under the sanitizers: the clones' ifunc resolvers run while the dynamic loader
+// relocates the program, before the sanitizer's runtime is up, and instrumented they crash there
+// (under TSan: SIGSEGV in run_rows_2d's resolver, called from _dl_relocate_object).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define PTZCOV_KERNEL_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
