@@ -3,4 +3,4 @@
 add_executable(calibration_tests calibration_test.cpp calibration_json_test.cpp
                                  camera_model_test.cpp random_calibration.cpp)
 target_link_libraries(calibration_tests PRIVATE ptzcov_flags ptzcov_camera_model GTest::gtest_main)
-gtest_discover_tests(calibration_tests TEST_PREFIX "calibration." DISCOVERY_TIMEOUT 30)
+ptzcov_discover_tests(calibration_tests)
