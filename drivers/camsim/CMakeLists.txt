@@ -1,4 +1,4 @@
-# ptzcov_camsim: simulated ONVIF PTZ cameras (scene, motion, rendering, SOAP service, Beast
+# ptzcov_camsim: simulated ONVIF PTZ cameras (scene, rendering, SOAP service, Beast
 # server). Beast lives only in src/server.cpp so the rest compiles quickly.
 # Debian ships image_u8_* in apriltag-utils. apriltag's exported targets refuse a second
 # find_package: find it once, make it global.
@@ -10,7 +10,6 @@ find_package(Boost 1.81 REQUIRED)
 add_library(ptzcov_camsim STATIC
   src/scene.cpp
   src/render.cpp
-  src/motion.cpp
   src/auth.cpp
   src/faults.cpp
   src/soap_fault.cpp

@@ -62,13 +62,6 @@ const std::string* HttpRequest::header(std::string_view name) const {
   return nullptr;
 }
 
-SimClock real_time_clock() {
-  const auto start = std::chrono::steady_clock::now();
-  return [start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-}
-
 SimDevice::SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock)
     : scene_(scene),
       cam_(scene.cameras.at(index)),

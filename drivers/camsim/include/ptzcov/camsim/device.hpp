@@ -14,15 +14,14 @@
 #include "ptzcov/camsim/auth.hpp"
 #include "ptzcov/camsim/faults.hpp"
 #include "ptzcov/camsim/http_types.hpp"
-#include "ptzcov/camsim/motion.hpp"
 #include "ptzcov/camsim/scene.hpp"
+#include "ptzcov/drivers/motion.hpp"
 #include "ptzcov/soap/xml.hpp"
 
 namespace ptzcov::camsim {
 
-// Seconds on a monotonic simulation clock; tests may drive it by hand.
-using SimClock = std::function<double()>;
-SimClock real_time_clock();
+using drivers::real_time_clock;
+using drivers::SimClock;
 
 class SimDevice {
  public:
@@ -50,7 +49,7 @@ class SimDevice {
   SimClock now_;
   Authenticator auth_;
   mutable std::mutex mutex_;  // guards motion_ and faults_
-  Motion motion_;
+  drivers::Motion motion_;
   Faults faults_;
 };
 

@@ -1,10 +1,18 @@
 // Constant-speed axis motion: position is a pure function of time, so no ticking thread.
-#include "ptzcov/camsim/motion.hpp"
+#include "ptzcov/drivers/motion.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
-namespace ptzcov::camsim {
+namespace ptzcov::drivers {
+
+SimClock real_time_clock() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+}
 
 double AxisMotion::at(double t) const {
   const double distance = to - from;
@@ -24,13 +32,13 @@ void AxisMotion::halt(double t) {
   retarget(at(t), t, speed);
 }
 
-Motion::Motion(const drivers::NativePose& initial, const Speeds& max_speeds) : max_(max_speeds) {
+Motion::Motion(const NativePose& initial, const Speeds& max_speeds) : max_(max_speeds) {
   pan_ = {initial.pan, initial.pan, 0.0, max_.pan};
   tilt_ = {initial.tilt, initial.tilt, 0.0, max_.tilt};
   zoom_ = {initial.zoom, initial.zoom, 0.0, max_.zoom};
 }
 
-void Motion::move_to(const drivers::MoveRequest& target, double now, double pan_tilt_fraction,
+void Motion::move_to(const MoveRequest& target, double now, double pan_tilt_fraction,
                      double zoom_fraction) {
   const double pt = std::clamp(pan_tilt_fraction, 1e-3, 1.0);
   const double z = std::clamp(zoom_fraction, 1e-3, 1.0);
@@ -47,7 +55,7 @@ void Motion::stop(double now, bool pan_tilt, bool zoom) {
   if (zoom) zoom_.halt(now);
 }
 
-drivers::NativePose Motion::position(double now) const {
+NativePose Motion::position(double now) const {
   return {pan_.at(now), tilt_.at(now), zoom_.at(now)};
 }
 
@@ -58,4 +66,4 @@ bool Motion::zoom_moving(double now) const {
   return zoom_.moving(now);
 }
 
-}  // namespace ptzcov::camsim
+}  // namespace ptzcov::drivers
