@@ -224,8 +224,9 @@ HttpResponse SimDevice::operation(std::string_view ns, std::string_view op,
       std::lock_guard lock(mutex_);
       const double t = now_();
       const bool stuck = faults_.stuck_moving;
-      return ok(r::ptz_status(cam_, motion_.position(t), stuck || motion_.pan_tilt_moving(t),
-                              stuck || motion_.zoom_moving(t), now));
+      return ok(r::ptz_status(
+          cam_, faults_.no_position ? std::nullopt : std::optional(motion_.position(t)),
+          stuck || motion_.pan_tilt_moving(t), stuck || motion_.zoom_moving(t), now));
     }
     if (op == "AbsoluteMove") return absolute_move(req);
     if (op == "Stop") {

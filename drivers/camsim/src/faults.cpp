@@ -38,6 +38,8 @@ Faults parse_faults(const nlohmann::json& j) {
       f.latency_ms = integer(v, key, 0, 120000);
     } else if (key == "stuck_moving") {
       f.stuck_moving = boolean(v, key);
+    } else if (key == "no_position") {
+      f.no_position = boolean(v, key);
     } else if (key == "http_status") {
       f.http_status = integer(v, key, 400, 599);
     } else if (key == "soap_fault") {
@@ -72,6 +74,7 @@ nlohmann::json to_json(const Faults& f) {
   if (f.silent) j["silent"] = true;
   if (f.latency_ms) j["latency_ms"] = f.latency_ms;
   if (f.stuck_moving) j["stuck_moving"] = true;
+  if (f.no_position) j["no_position"] = true;
   if (f.http_status) j["http_status"] = f.http_status;
   if (f.has_soap_fault) {
     j["soap_fault"] = {{"code", f.soap_fault.code},

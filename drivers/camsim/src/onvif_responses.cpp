@@ -285,18 +285,21 @@ std::string ptz_service_capabilities() {
   return w.take();
 }
 
-std::string ptz_status(const SimCamera& cam, const drivers::NativePose& pose, bool pan_tilt_moving,
-                       bool zoom_moving, std::chrono::system_clock::time_point camera_now) {
+std::string ptz_status(const SimCamera& cam, const std::optional<drivers::NativePose>& pose,
+                       bool pan_tilt_moving, bool zoom_moving,
+                       std::chrono::system_clock::time_point camera_now) {
   XmlWriter w;
   w.open("tptz:GetStatusResponse").open("tptz:PTZStatus");
-  w.open("tt:Position");
-  w.open("tt:PanTilt")
-      .attr("space", cam.pan_tilt_space)
-      .attr("x", number(pose.pan))
-      .attr("y", number(pose.tilt))
-      .close();
-  w.open("tt:Zoom").attr("space", cam.zoom_space).attr("x", number(pose.zoom)).close();
-  w.close();
+  if (pose) {
+    w.open("tt:Position");
+    w.open("tt:PanTilt")
+        .attr("space", cam.pan_tilt_space)
+        .attr("x", number(pose->pan))
+        .attr("y", number(pose->tilt))
+        .close();
+    w.open("tt:Zoom").attr("space", cam.zoom_space).attr("x", number(pose->zoom)).close();
+    w.close();
+  }
   w.open("tt:MoveStatus")
       .leaf("tt:PanTilt", pan_tilt_moving ? "MOVING" : "IDLE")
       .leaf("tt:Zoom", zoom_moving ? "MOVING" : "IDLE")

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "ptzcov/camsim/scene.hpp"
@@ -33,7 +34,9 @@ std::string ptz_configurations(const SimCamera& cam, bool single);
 std::string ptz_configuration_options(const SimCamera& cam);
 std::string ptz_nodes(const SimCamera& cam, bool single);
 std::string ptz_service_capabilities();
-std::string ptz_status(const SimCamera& cam, const drivers::NativePose& pose, bool pan_tilt_moving,
-                       bool zoom_moving, std::chrono::system_clock::time_point camera_now);
+// No Position element when `pose` is empty (the no_position fault).
+std::string ptz_status(const SimCamera& cam, const std::optional<drivers::NativePose>& pose,
+                       bool pan_tilt_moving, bool zoom_moving,
+                       std::chrono::system_clock::time_point camera_now);
 
 }  // namespace ptzcov::camsim::responses

@@ -7,6 +7,7 @@
 //                   "operations": ["AbsoluteMove"]},   answer these operations (all if omitted)
 //                                                      with this fault, HTTP 500 (400 if Sender)
 //    "stuck_moving": true,           GetStatus reports MOVING on every axis, forever
+//    "no_position": true,            GetStatus answers without a Position (ONVIF allows it)
 //    "http_status": 503}             answer every ONVIF request with a bare HTTP error
 #pragma once
 
@@ -29,6 +30,7 @@ struct Faults {
   bool silent = false;
   int latency_ms = 0;
   bool stuck_moving = false;
+  bool no_position = false;
   int http_status = 0;
   bool has_soap_fault = false;
   InjectedSoapFault soap_fault;
