@@ -1,0 +1,85 @@
+// FakeCamera: the "fake" driver, an in-process PTZ camera that moves like a camsim camera, with
+// scriptable faults and an injectable clock, so the daemon runs (and is tested) without camera
+// processes.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ptzcov/drivers/motion.hpp"
+#include "ptzcov/drivers/ptz_camera.hpp"
+
+namespace ptzcov::fake {
+
+enum class Operation { kConnect, kRead, kMove, kStop, kSnapshot };
+
+// Misbehaviour, as the daemon would see it from a real camera through its driver. The head
+// keeps moving whatever the faults: they only change what the calls answer.
+struct Faults {
+  bool offline = false;       // every call fails kUnreachable (and the connection is lost)
+  bool timeout = false;       // every call fails kTimeout at once (no real waiting)
+  bool stuck_moving = false;  // reads report MOVING on every axis, forever
+  bool no_position = false;   // reads get a status without a position: kBadResponse
+  // These operations fail with this code (e.g. kSoapFault for a jammed motor on kMove).
+  std::map<Operation, drivers::StatusCode> fail;
+};
+
+// A fake device, every field resolved (see fake_options.hpp for the defaults).
+struct Setup {
+  drivers::PtzRanges ranges;  // advertised; an axis whose range is not present() is missing
+  drivers::NativePose initial;
+  drivers::Motion::Speeds speeds;  // native units per second
+  drivers::DeviceInfo device;
+};
+
+// Calls made so far, failed ones included.
+struct CallCounts {
+  std::int64_t connects = 0;
+  std::int64_t reads = 0;
+  std::int64_t moves = 0;
+  std::int64_t stops = 0;
+  std::int64_t snapshots = 0;
+};
+
+class FakeCamera final : public drivers::PtzCamera {
+ public:
+  explicit FakeCamera(Setup setup, drivers::SimClock clock = drivers::real_time_clock());
+
+  drivers::Status connect(drivers::Deadline deadline) override;
+  drivers::Status read(drivers::PtzReading& out, drivers::Deadline deadline) override;
+  drivers::Status absolute_move(const drivers::MoveRequest& move,
+                                drivers::Deadline deadline) override;
+  drivers::Status stop(drivers::Deadline deadline) override;
+  // The fake renders no images: kUnsupported.
+  drivers::Status snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) override;
+  const drivers::DeviceInfo& device_info() const override { return setup_.device; }
+  const drivers::PtzRanges& ranges() const override { return setup_.ranges; }
+
+  // Any thread; they take effect at the next call. set_faults({}) is a recovery.
+  void set_faults(Faults faults);
+  Faults faults() const;
+  CallCounts calls() const;
+  // Where the head really is now (whatever the faults say).
+  drivers::NativePose position() const;
+
+ private:
+  // The fault answer for `op`, counted; ok when the call may proceed. Needs mutex_.
+  drivers::Status enter(Operation op, std::int64_t& counter);
+
+  Setup setup_;
+  drivers::SimClock now_;
+  mutable std::mutex mutex_;  // guards everything below
+  drivers::Motion motion_;
+  Faults faults_;
+  CallCounts calls_;
+  bool connected_ = false;
+};
+
+// A clock that advances by `step_s` seconds each time it is read, starting at 0: a FakeCamera
+// on it moves a little at every call, so tests see motion without real waiting.
+drivers::SimClock stepping_clock(double step_s);
+
+}  // namespace ptzcov::fake

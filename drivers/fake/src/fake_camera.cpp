@@ -1,0 +1,157 @@
+// FakeCamera: validation as the ONVIF driver does it, then camsim's motion model in sim time.
+#include "ptzcov/fake/fake_camera.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+namespace ptzcov::fake {
+using drivers::Status;
+using drivers::StatusCode;
+
+namespace {
+
+Status make(StatusCode code, std::string message) {
+  Status s;
+  s.code = code;
+  s.message = std::move(message);
+  return s;
+}
+
+const char* name(Operation op) {
+  switch (op) {
+    case Operation::kConnect:
+      return "connect";
+    case Operation::kRead:
+      return "read";
+    case Operation::kMove:
+      return "absolute_move";
+    case Operation::kStop:
+      return "stop";
+    case Operation::kSnapshot:
+      return "snapshot";
+  }
+  return "call";
+}
+
+bool in_range(double v, const drivers::Range& r) {
+  constexpr double kSlack = 1e-9;  // the ONVIF driver's: values printed back at full precision
+  return v >= r.min - kSlack && v <= r.max + kSlack;
+}
+
+}  // namespace
+
+FakeCamera::FakeCamera(Setup setup, drivers::SimClock clock)
+    : setup_(std::move(setup)), now_(std::move(clock)), motion_(setup_.initial, setup_.speeds) {}
+
+Status FakeCamera::enter(Operation op, std::int64_t& counter) {
+  ++counter;
+  const std::string what = std::string("fake ") + name(op) + ": ";
+  if (faults_.offline) {
+    connected_ = false;
+    return make(StatusCode::kUnreachable, what + "connection refused (injected)");
+  }
+  if (faults_.timeout) return make(StatusCode::kTimeout, what + "no answer (injected)");
+  if (const auto it = faults_.fail.find(op); it != faults_.fail.end()) {
+    Status s = make(it->second, what + "injected " + drivers::to_string(it->second));
+    if (it->second == StatusCode::kSoapFault) {
+      s.fault_code = "env:Receiver";
+      s.fault_subcode = "ter:Action";
+    }
+    return s;
+  }
+  if (op != Operation::kConnect && op != Operation::kSnapshot && !connected_) {
+    return make(StatusCode::kUnsupported, what + "not connected");
+  }
+  return Status::Ok();
+}
+
+Status FakeCamera::connect(drivers::Deadline) {
+  std::lock_guard lock(mutex_);
+  connected_ = false;
+  if (Status s = enter(Operation::kConnect, calls_.connects); !s.ok()) return s;
+  connected_ = true;
+  return Status::Ok();
+}
+
+Status FakeCamera::read(drivers::PtzReading& out, drivers::Deadline) {
+  std::lock_guard lock(mutex_);
+  if (Status s = enter(Operation::kRead, calls_.reads); !s.ok()) return s;
+  if (faults_.no_position) {
+    return make(StatusCode::kBadResponse, "fake read: the status holds no Position (injected)");
+  }
+  const double t = now_();
+  out.pose = motion_.position(t);
+  out.moving = faults_.stuck_moving || motion_.pan_tilt_moving(t) || motion_.zoom_moving(t);
+  return Status::Ok();
+}
+
+Status FakeCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline) {
+  std::lock_guard lock(mutex_);
+  if (Status s = enter(Operation::kMove, calls_.moves); !s.ok()) return s;
+  struct Axis {
+    const std::optional<double>& value;
+    const drivers::Range& range;
+    const char* name;
+  };
+  const Axis axes[] = {{move.pan, setup_.ranges.pan, "pan"},
+                       {move.tilt, setup_.ranges.tilt, "tilt"},
+                       {move.zoom, setup_.ranges.zoom, "zoom"}};
+  for (const auto& a : axes) {
+    if (!a.value) continue;
+    if (!a.range.present()) {
+      return make(StatusCode::kUnsupported,
+                  std::string("fake absolute_move: the camera has no ") + a.name + " axis");
+    }
+    if (!std::isfinite(*a.value) || !in_range(*a.value, a.range)) {
+      return make(StatusCode::kInvalidArgument,
+                  std::string("fake absolute_move: ") + a.name + " " + std::to_string(*a.value) +
+                      " is outside the advertised " + std::to_string(a.range.min) + ".." +
+                      std::to_string(a.range.max));
+    }
+  }
+  motion_.move_to(move, now_());
+  return Status::Ok();
+}
+
+Status FakeCamera::stop(drivers::Deadline) {
+  std::lock_guard lock(mutex_);
+  if (Status s = enter(Operation::kStop, calls_.stops); !s.ok()) return s;
+  motion_.stop(now_(), true, true);
+  return Status::Ok();
+}
+
+Status FakeCamera::snapshot(std::vector<std::uint8_t>&, drivers::Deadline) {
+  std::lock_guard lock(mutex_);
+  if (Status s = enter(Operation::kSnapshot, calls_.snapshots); !s.ok()) return s;
+  return make(StatusCode::kUnsupported, "fake snapshot: the fake driver renders no images");
+}
+
+void FakeCamera::set_faults(Faults faults) {
+  std::lock_guard lock(mutex_);
+  faults_ = std::move(faults);
+}
+
+Faults FakeCamera::faults() const {
+  std::lock_guard lock(mutex_);
+  return faults_;
+}
+
+CallCounts FakeCamera::calls() const {
+  std::lock_guard lock(mutex_);
+  return calls_;
+}
+
+drivers::NativePose FakeCamera::position() const {
+  std::lock_guard lock(mutex_);
+  return motion_.position(now_());
+}
+
+drivers::SimClock stepping_clock(double step_s) {
+  // Shared by the copies std::function makes of the clock (one timeline), atomic so that
+  // cameras on different threads may share it.
+  auto t = std::make_shared<std::atomic<double>>(0.0);
+  return [t, step_s] { return t->fetch_add(step_s); };
+}
+
+}  // namespace ptzcov::fake
