@@ -4,8 +4,6 @@
 #include <cmath>
 #include <thread>
 
-#include "ptzcov/onvif/onvif_camera.hpp"
-
 namespace ptzcov::daemon {
 namespace {
 
@@ -19,15 +17,6 @@ double pose_change(const drivers::NativePose& a, const drivers::NativePose& b) {
 }
 
 }  // namespace
-
-std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config) {
-  onvif::OnvifConfig c;
-  c.device_url = config.url;
-  c.username = config.user;
-  c.password = config.password;
-  c.profile_token = config.profile;
-  return std::make_unique<onvif::OnvifCamera>(std::move(c));
-}
 
 CameraLink::CameraLink(CameraConfig config, const CameraFactory& factory)
     : config_(std::move(config)), driver_(factory(config_)) {}
@@ -67,7 +56,7 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
 bool CameraLink::same_connection(const CameraConfig& other) const {
   return config_.id == other.id && config_.driver == other.driver && config_.url == other.url &&
          config_.user == other.user && config_.password == other.password &&
-         config_.profile == other.profile;
+         config_.profile == other.profile && config_.fake == other.fake;
 }
 
 void CameraLink::update_config(CameraConfig config) {

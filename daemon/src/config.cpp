@@ -170,12 +170,13 @@ ApiConfig parse_api(const json& j) {
 CameraConfig parse_camera(const json& j, const std::string& p,
                           const coverage::SensingParams& defaults, Problems& problems) {
   CameraConfig cam;
+  bool calibrated = false;
   cam.params = defaults;
   if (!j.is_object()) throw ScenarioError(p, "expected an object");
   problems.check([&] {
     reject_unknown(j, p,
                    {"id", "position", "driver", "url", "user", "password", "profile", "calibration",
-                    "R", "kappa", "sigma", "lambda"});
+                    "fake", "R", "kappa", "sigma", "lambda"});
   });
   problems.check([&] {
     cam.id = string_field(j, "id", p, true);
@@ -188,11 +189,15 @@ CameraConfig parse_camera(const json& j, const std::string& p,
   });
   problems.check([&] {
     cam.driver = j.contains("driver") ? string_field(j, "driver", p, true) : "onvif";
-    if (cam.driver != "onvif")
-      throw ScenarioError(p + ".driver", "unknown driver \"" + cam.driver + "\" (known: onvif)");
+    if (cam.driver != "onvif" && cam.driver != "fake") {
+      throw ScenarioError(p + ".driver",
+                          "unknown driver \"" + cam.driver + "\" (known: onvif, fake)");
+    }
   });
   problems.check([&] {
-    cam.url = string_field(j, "url", p, true);
+    const bool in_process = cam.driver == "fake";  // no address, no credentials
+    cam.url = string_field(j, "url", p, !in_process);
+    if (in_process && cam.url.empty()) return;
     if (cam.url.rfind("http://", 0) != 0 && cam.url.rfind("https://", 0) != 0) {
       throw ScenarioError(p + ".url", "must be an http:// or https:// URL");
     }
@@ -218,6 +223,15 @@ CameraConfig parse_camera(const json& j, const std::string& p,
     const auto cal = j.find("calibration");
     if (cal == j.end()) throw ScenarioError(p + ".calibration", "missing");
     cam.calibration = drivers::calibration_from_json(*cal, position, p + ".calibration");
+    calibrated = true;
+  });
+  problems.check([&] {
+    const auto it = j.find("fake");
+    if (it == j.end()) return;
+    if (cam.driver != "fake") throw ScenarioError(p + ".fake", "only for \"driver\": \"fake\"");
+    cam.fake = fake::options_from_json(*it, p + ".fake");
+    // The rest needs the calibration (its ranges are the default advertised ones).
+    if (calibrated) (void)fake::resolve(cam.fake, cam.calibration, cam.id, p + ".fake");
   });
   return cam;
 }

@@ -5,20 +5,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "ptzcov/daemon/camera_factory.hpp"
 #include "ptzcov/daemon/config.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
 
 namespace ptzcov::daemon {
-
-using CameraFactory = std::function<std::unique_ptr<drivers::PtzCamera>(const CameraConfig&)>;
-
-// The ONVIF driver for a configured camera.
-std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config);
 
 class CameraLink {
  public:

@@ -14,16 +14,18 @@
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/grid.hpp"
 #include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/fake/fake_options.hpp"
 
 namespace ptzcov::daemon {
 
 struct CameraConfig {
   std::string id;
-  std::string driver = "onvif";
+  std::string driver = "onvif";  // "onvif", or "fake": in-process, no url or credentials
   std::string url;  // the device service, e.g. http://127.0.0.1:8081/onvif/device_service
   std::string user;
   std::string password;              // never returned by the API
   std::string profile;               // media profile token; empty: the first with PTZ
+  fake::Options fake;                // the fake driver's device (fake_options.hpp)
   drivers::Calibration calibration;  // holds the position
   coverage::SensingParams params;    // the model's unless the camera overrides R/kappa/sigma/lambda
 };

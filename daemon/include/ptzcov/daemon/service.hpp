@@ -41,7 +41,7 @@ class Service {
   struct Options {
     std::string config_path;          // the operator's file, re-read by reload(); may be empty
     std::filesystem::path state_dir;  // empty: nothing persists (tests of pure logic only)
-    CameraFactory factory = make_onvif_camera;
+    CameraFactory factory = make_camera;
     coverage::EngineOptions engine;
     std::int64_t max_cells = coverage::Grid::kDefaultMaxCells;
     // Bootstrap tokens (--token-file): added to those the state directory keeps, and kept.

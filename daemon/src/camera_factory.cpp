@@ -1,0 +1,34 @@
+// The drivers the daemon knows.
+#include "ptzcov/daemon/camera_factory.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "ptzcov/fake/fake_camera.hpp"
+#include "ptzcov/onvif/onvif_camera.hpp"
+
+namespace ptzcov::daemon {
+
+std::unique_ptr<drivers::PtzCamera> make_camera(const CameraConfig& config) {
+  if (config.driver == "onvif") return make_onvif_camera(config);
+  if (config.driver == "fake") return make_fake_camera(config);
+  throw std::invalid_argument("camera " + config.id + ": unknown driver \"" + config.driver + "\"");
+}
+
+std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config) {
+  onvif::OnvifConfig c;
+  c.device_url = config.url;
+  c.username = config.user;
+  c.password = config.password;
+  c.profile_token = config.profile;
+  return std::make_unique<onvif::OnvifCamera>(std::move(c));
+}
+
+std::unique_ptr<drivers::PtzCamera> make_fake_camera(const CameraConfig& config,
+                                                     drivers::SimClock clock) {
+  // parse_config resolved the same options already, so this does not throw for a valid config.
+  return std::make_unique<fake::FakeCamera>(
+      fake::resolve(config.fake, config.calibration, config.id, "fake"), std::move(clock));
+}
+
+}  // namespace ptzcov::daemon
