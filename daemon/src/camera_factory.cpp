@@ -1,13 +1,31 @@
-// The drivers the daemon knows.
+// The drivers the daemon knows, and the wiring of their log lines into the daemon's log.
 #include "ptzcov/daemon/camera_factory.hpp"
 
 #include <stdexcept>
 #include <string>
 
+#include "ptzcov/daemon/log.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 
 namespace ptzcov::daemon {
+namespace {
+
+LogLevel daemon_level(onvif::LogLevel level) {
+  switch (level) {
+    case onvif::LogLevel::kDebug:
+      return LogLevel::kDebug;
+    case onvif::LogLevel::kInfo:
+      return LogLevel::kInfo;
+    case onvif::LogLevel::kWarning:
+      return LogLevel::kWarning;
+    case onvif::LogLevel::kError:
+      return LogLevel::kError;
+  }
+  return LogLevel::kInfo;
+}
+
+}  // namespace
 
 std::unique_ptr<drivers::PtzCamera> make_camera(const CameraConfig& config) {
   if (config.driver == "onvif") return make_onvif_camera(config);
@@ -21,6 +39,10 @@ std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config
   c.username = config.user;
   c.password = config.password;
   c.profile_token = config.profile;
+  // The sink is called on the thread calling the driver; daemon::log is safe from any thread.
+  c.log = [prefix = config.id + ": "](onvif::LogLevel level, std::string_view message) {
+    log(daemon_level(level), prefix + std::string(message));
+  };
   return std::make_unique<onvif::OnvifCamera>(std::move(c));
 }
 

@@ -34,23 +34,41 @@ const char* name(LogLevel level) {
   return "info";
 }
 
+std::mutex& log_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+LogSink& sink() {
+  static LogSink s;  // guarded by log_mutex()
+  return s;
+}
+
 }  // namespace
 
 void set_log_threshold(LogLevel level) noexcept {
   threshold.store(static_cast<int>(level));
 }
 
+void set_log_sink(LogSink s) {
+  std::lock_guard lock(log_mutex());
+  sink() = std::move(s);
+}
+
 void log(LogLevel level, std::string_view message) {
   if (static_cast<int>(level) > threshold.load()) return;
+  // One write per line, under the lock, so that lines from different threads never interleave.
+  std::lock_guard lock(log_mutex());
+  if (sink()) {
+    sink()(level, message);
+    return;
+  }
   std::string line;
   if (to_journal()) line = "<" + std::to_string(static_cast<int>(level)) + ">";
   line += name(level);
   line += ": ";
   line += message;
   line += '\n';
-  // One write per line so that lines from different threads never interleave.
-  static std::mutex m;
-  std::lock_guard lock(m);
   std::fwrite(line.data(), 1, line.size(), stderr);
   std::fflush(stderr);
 }

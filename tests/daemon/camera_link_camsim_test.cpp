@@ -1,0 +1,69 @@
+// CameraLink with the real ONVIF driver on a live `ptzcov camsim` (integration): what reaches the
+// daemon from a camera's misbehaviour, injected through camsim's fault endpoint.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+
+#include "log_capture.hpp"
+#include "ptzcov/daemon/camera_link.hpp"
+#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/test/camsim_process.hpp"
+
+namespace ptzcov {
+namespace {
+
+using namespace std::chrono_literals;
+
+class CameraLinkCamsim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sim_ = new test::CamsimProcess(PTZCOV_BIN, test::demo_scene_path(), "cam1");
+    ASSERT_TRUE(sim_->ready());
+    config_ =
+        new daemon::DaemonConfig(daemon::parse_config(nlohmann::json::parse(sim_->print_config())));
+    config_->loop.io_timeout_s = 2.0;
+  }
+  static void TearDownTestSuite() {
+    delete config_;
+    delete sim_;
+  }
+  void TearDown() override { inject(nullptr); }
+
+  // POST (or DELETE, for null) /camsim/fault on cam1's port.
+  static void inject(const nlohmann::json& faults) {
+    onvif::HttpClient http;
+    onvif::HttpRequest r;
+    r.method = faults.is_null() ? "DELETE" : "POST";
+    r.host = "127.0.0.1";
+    r.port = static_cast<std::uint16_t>(sim_->port_base());
+    r.target = "/camsim/fault";
+    if (!faults.is_null()) {
+      r.body = faults.dump();
+      r.headers.emplace_back("Content-Type", "application/json");
+    }
+    const auto result = http.send(r, drivers::Clock::now() + 2s);
+    ASSERT_TRUE(result.ok()) << result.message;
+    ASSERT_EQ(result.response.status, 200) << result.response.body;
+  }
+
+  static const daemon::CameraConfig& cam1() { return config_->cameras.at(0); }
+
+  static inline test::CamsimProcess* sim_ = nullptr;
+  static inline daemon::DaemonConfig* config_ = nullptr;
+};
+
+// The driver warns when the camera's clock cannot be read (it falls back to ours); that line
+// must reach ptzcovd's log, prefixed with the camera's id.
+TEST_F(CameraLinkCamsim, DriverWarningsReachTheDaemonLogWithTheCameraId) {
+  inject({{"soap_fault", {{"operations", {"GetSystemDateAndTime"}}}}});
+  test::LogCapture log;
+  daemon::CameraLink link(cam1(), daemon::make_onvif_camera);
+  ASSERT_TRUE(link.refresh(config_->loop, drivers::Clock::now())) << link.last_error();
+  EXPECT_EQ(log.count(daemon::LogLevel::kWarning, "cam1: ", "no camera clock"), 1);
+  EXPECT_EQ(log.count(daemon::LogLevel::kInfo, "cam1: ", "connected to"), 1);
+}
+
+}  // namespace
+}  // namespace ptzcov
