@@ -65,5 +65,26 @@ TEST_F(CameraLinkCamsim, DriverWarningsReachTheDaemonLogWithTheCameraId) {
   EXPECT_EQ(log.count(daemon::LogLevel::kInfo, "cam1: ", "connected to"), 1);
 }
 
+// A GetStatus without a Position is a camera error, never the pose (0, 0, 0).
+TEST_F(CameraLinkCamsim, StatusWithoutPositionIsAnErrorNotAPose) {
+  daemon::CameraLink link(cam1(), daemon::make_onvif_camera);
+  ASSERT_TRUE(link.refresh(config_->loop, drivers::Clock::now())) << link.last_error();
+  const drivers::NativePose before = link.reading()->pose;
+  inject({{"no_position", true}});
+  EXPECT_FALSE(link.refresh(config_->loop, drivers::Clock::now()));
+  EXPECT_FALSE(link.online());
+  EXPECT_NE(link.last_error().find("bad_response"), std::string::npos) << link.last_error();
+  EXPECT_NE(link.last_error().find("Position"), std::string::npos) << link.last_error();
+  ASSERT_TRUE(link.reading().has_value());
+  EXPECT_EQ(link.reading()->pose.pan, before.pan);  // the last good reading, not a made-up one
+  EXPECT_EQ(link.reading()->pose.tilt, before.tilt);
+
+  // Connecting anew fails the same way (the connect sequence ends with a status read).
+  daemon::CameraLink fresh(cam1(), daemon::make_onvif_camera);
+  EXPECT_FALSE(fresh.refresh(config_->loop, drivers::Clock::now()));
+  EXPECT_FALSE(fresh.reading().has_value());
+  EXPECT_NE(fresh.last_error().find("Position"), std::string::npos) << fresh.last_error();
+}
+
 }  // namespace
 }  // namespace ptzcov

@@ -1,6 +1,7 @@
 // OnvifCamera end to end over loopback against a scripted camera serving the recorded fixtures.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
 
@@ -400,6 +401,45 @@ TEST(OnvifCamera, SettleWaitsForStablePositionAndFlagsStuckMoving) {
   EXPECT_EQ(s.code, StatusCode::kTimeout);
   EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
   EXPECT_LT(drivers::Clock::now() - start, 2s + 1s);
+}
+
+// ONVIF lets GetStatus omit the Position (and each of its axes). For an axis the camera
+// advertises, that is an error naming the element, never a pose made up of zeros.
+TEST(OnvifCamera, StatusWithoutThePositionOfAnAdvertisedAxisIsABadResponse) {
+  Rig rig;
+  auto drop = std::make_shared<std::atomic<int>>(0);  // 1: Position, 2: Position/Zoom
+  rig.cam->hook = [drop](const ServerRequest& r) -> std::optional<ServerReply> {
+    if (r.soap_op != "GetStatus" || drop->load() == 0) return std::nullopt;
+    std::string xml = test::agsh("GetStatus.xml");
+    const auto cut = [&xml](const std::string& open, const std::string& close) {
+      const auto from = xml.find(open);
+      xml.erase(from, xml.find(close, from) + close.size() - from);
+    };
+    if (drop->load() == 1) cut("<tt:Position>", "</tt:Position>");
+    if (drop->load() == 2) cut("<tt:Zoom space=", "</tt:Zoom>");
+    return ServerReply::soap(xml);
+  };
+  rig.start();
+  OnvifCamera cam = rig.camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  ASSERT_TRUE(cam.ranges().zoom.present());
+  drivers::PtzReading r;
+  r.pose = {0.5, 0.5, 0.5};
+
+  drop->store(1);
+  auto s = cam.read(r, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kBadResponse) << s.message;
+  EXPECT_NE(s.message.find("Position"), std::string::npos) << s.message;
+  EXPECT_EQ(r.pose.pan, 0.5);  // untouched on failure
+
+  drop->store(2);
+  s = cam.read(r, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kBadResponse) << s.message;
+  EXPECT_NE(s.message.find("Zoom"), std::string::npos) << s.message;
+  EXPECT_EQ(r.pose.zoom, 0.5);
+  std::lock_guard lock(rig.log_mu);
+  ASSERT_FALSE(rig.logs.empty());
+  EXPECT_NE(rig.logs.back().find("GetStatus"), std::string::npos) << rig.logs.back();
 }
 
 TEST(OnvifCamera, SnapshotThatIsNotAJpeg) {

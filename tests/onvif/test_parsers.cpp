@@ -162,18 +162,66 @@ TEST(Parsers, ConfigurationOptionsInDegreesAndMissingAxes) {
   EXPECT_FALSE(r.zoom.present());  // Min == Max: no zoom axis
 }
 
+// The ranges the agsh camera advertises (its GetConfigurationOptions): every axis present.
+drivers::PtzRanges agsh_ranges() {
+  drivers::PtzRanges r;
+  r.pan = {0, 1};
+  r.tilt = {0, 1};
+  r.zoom = {0, 1};
+  return r;
+}
+
 TEST(Parsers, StatusPositionAndMoveStatus) {
   drivers::PtzReading r;
   std::string error;
-  ASSERT_TRUE(parse_ptz_status(body_of(test::agsh("GetStatus.xml")).body_first, r, error));
+  ASSERT_TRUE(
+      parse_ptz_status(body_of(test::agsh("GetStatus.xml")).body_first, agsh_ranges(), r, error));
   EXPECT_DOUBLE_EQ(r.pose.pan, -0.864665985);
   EXPECT_DOUBLE_EQ(r.pose.tilt, 0.267444015);
   EXPECT_DOUBLE_EQ(r.pose.zoom, 0.211861998);
   EXPECT_FALSE(r.moving);
   std::string moving = test::agsh("GetStatus.xml");
   moving.replace(moving.find("<tt:Zoom>IDLE"), 13, "<tt:Zoom>moving");  // lower case on purpose
-  ASSERT_TRUE(parse_ptz_status(body_of(moving).body_first, r, error));
+  ASSERT_TRUE(parse_ptz_status(body_of(moving).body_first, agsh_ranges(), r, error));
   EXPECT_TRUE(r.moving);
+}
+
+// ONVIF makes Position and its axes optional. Missing for an axis the camera advertises, it is an
+// error naming the element (never a pose of zeros); for an axis it lacks, the value is kept.
+TEST(Parsers, StatusWithoutThePositionOfAnAdvertisedAxisIsNamed) {
+  const std::string fixture = test::agsh("GetStatus.xml");
+  const auto without = [&fixture](const std::string& open, const std::string& close) {
+    std::string xml = fixture;
+    const auto from = xml.find(open);
+    xml.erase(from, xml.find(close, from) + close.size() - from);
+    return xml;
+  };
+  const std::string no_position = without("<tt:Position>", "</tt:Position>");
+  const std::string no_pan_tilt = without("<tt:PanTilt space=", "</tt:PanTilt>");
+  const std::string no_zoom = without("<tt:Zoom space=", "</tt:Zoom>");
+  struct Case {
+    const std::string* xml;
+    const char* error;
+  };
+  for (const Case& c :
+       {Case{&no_position, "PTZStatus has no Position"},
+        Case{&no_pan_tilt, "Position has no PanTilt, but the camera advertises pan/tilt"},
+        Case{&no_zoom, "Position has no Zoom, but the camera advertises zoom"}}) {
+    drivers::PtzReading r;
+    r.pose = {0.5, 0.5, 0.5};
+    std::string error;
+    EXPECT_FALSE(parse_ptz_status(body_of(*c.xml).body_first, agsh_ranges(), r, error)) << c.error;
+    EXPECT_EQ(error, c.error);
+  }
+
+  drivers::PtzRanges pan_tilt_only = agsh_ranges();
+  pan_tilt_only.zoom = {0, 0};  // Min == Max: no zoom axis
+  drivers::PtzReading r;
+  r.pose.zoom = 0.5;
+  std::string error;
+  ASSERT_TRUE(parse_ptz_status(body_of(no_zoom).body_first, pan_tilt_only, r, error)) << error;
+  EXPECT_DOUBLE_EQ(r.pose.pan, -0.864665985);
+  EXPECT_DOUBLE_EQ(r.pose.zoom, 0.5);
 }
 
 TEST(Parsers, SnapshotUris) {
@@ -199,11 +247,13 @@ TEST(Parsers, WrongResponseElementIsNamed) {
   EXPECT_EQ(error,
             "expected <GetDeviceInformationResponse> but the Body holds <GetStatusResponse>");
   drivers::PtzReading r;
+  drivers::PtzRanges pan_tilt;
+  pan_tilt.pan = pan_tilt.tilt = {-1, 1};
   EXPECT_FALSE(parse_ptz_status(
       body_of(soap::build_envelope("<tptz:GetStatusResponse><tptz:PTZStatus><tt:Position>"
                                    "<tt:PanTilt x=\"nan\" y=\"1\"/></tt:Position></tptz:PTZStatus>"
                                    "</tptz:GetStatusResponse>"))
           .body_first,
-      r, error));
+      pan_tilt, r, error));
   EXPECT_EQ(error, "Position/PanTilt lacks numeric x and y");
 }

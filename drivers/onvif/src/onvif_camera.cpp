@@ -205,7 +205,7 @@ Status OnvifCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
   if (!s.ok()) return s;
   std::string error;
   drivers::PtzReading r = out;
-  s = parsed(parse_ptz_status(m.body_first, r, error), "GetStatus", error);
+  s = parsed(parse_ptz_status(m.body_first, ranges_, r, error), "GetStatus", error);
   if (s.ok()) out = r;
   return s;
 }

@@ -178,14 +178,31 @@ bool parse_configuration_options(const Element& r, const PtzConfigRef& config,
   return true;
 }
 
-bool parse_ptz_status(const Element& r, drivers::PtzReading& out, std::string& error) {
+bool parse_ptz_status(const Element& r, const drivers::PtzRanges& ranges, drivers::PtzReading& out,
+                      std::string& error) {
   if (!expect(r, "GetStatusResponse", error)) return false;
   const Element st = r.child(ns::kPtz, "PTZStatus");
   if (!st) {
     error = "GetStatusResponse has no PTZStatus";
     return false;
   }
+  // ONVIF makes Position and each of its axes optional; for an axis the camera has, a missing
+  // value is an error (a pose made of defaults would be fed to the law as measured).
+  const bool has_pan_tilt = ranges.pan.present() || ranges.tilt.present();
+  const bool has_zoom = ranges.zoom.present();
   const Element pos = st.child(ns::kSchema, "Position");
+  if (!pos && (has_pan_tilt || has_zoom)) {
+    error = "PTZStatus has no Position";
+    return false;
+  }
+  if (!pos.child(ns::kSchema, "PanTilt") && has_pan_tilt) {
+    error = "Position has no PanTilt, but the camera advertises pan/tilt";
+    return false;
+  }
+  if (!pos.child(ns::kSchema, "Zoom") && has_zoom) {
+    error = "Position has no Zoom, but the camera advertises zoom";
+    return false;
+  }
   if (const Element pt = pos.child(ns::kSchema, "PanTilt")) {
     const auto x = parse_double(pt.attr("x").value_or(""));
     const auto y = parse_double(pt.attr("y").value_or(""));

@@ -42,8 +42,10 @@ bool parse_profiles(const soap::Element& r, std::vector<Profile>& out, std::stri
 // Ranges of the absolute spaces, preferring the configuration's default spaces.
 bool parse_configuration_options(const soap::Element& r, const PtzConfigRef& config,
                                  drivers::PtzRanges& out, std::string& error);
-// Position and MoveStatus; axes the camera omits keep their value in `out`.
-bool parse_ptz_status(const soap::Element& r, drivers::PtzReading& out, std::string& error);
+// Position and MoveStatus. A missing Position (or PanTilt, or Zoom) is an error for an axis
+// `ranges` has; axes the camera does not have keep their value in `out`.
+bool parse_ptz_status(const soap::Element& r, const drivers::PtzRanges& ranges,
+                      drivers::PtzReading& out, std::string& error);
 bool parse_snapshot_uri(const soap::Element& r, std::string& uri, std::string& error);
 
 // The configured token if given (nullptr when absent), else the first profile with PTZ.
