@@ -1,8 +1,8 @@
 #include "ptzcov/daemon/camera_link.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <thread>
+
+#include "ptzcov/drivers/settle.hpp"
 
 namespace ptzcov::daemon {
 namespace {
@@ -10,10 +10,6 @@ namespace {
 drivers::Deadline after(double seconds) {
   return drivers::Clock::now() + std::chrono::duration_cast<drivers::Clock::duration>(
                                      std::chrono::duration<double>(seconds));
-}
-
-double pose_change(const drivers::NativePose& a, const drivers::NativePose& b) {
-  return std::max({std::abs(a.pan - b.pan), std::abs(a.tilt - b.tilt), std::abs(a.zoom - b.zoom)});
 }
 
 }  // namespace
@@ -65,29 +61,25 @@ void CameraLink::update_config(CameraConfig config) {
 
 bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                                  const std::atomic<bool>& cancel) {
-  const auto now = drivers::Clock::now();
   if (const auto s = driver_->absolute_move(move, after(loop.io_timeout_s)); !s.ok()) {
-    fail(s, loop, now);
+    fail(s, loop, drivers::Clock::now());
     return false;
   }
-  // Settled when nothing reports MOVING and the position stopped changing: cameras that
-  // report MoveStatus wrongly are common, so neither signal is trusted alone.
-  const drivers::Deadline settle_by = after(loop.settle_timeout_s);
-  std::optional<drivers::NativePose> previous;
-  while (drivers::Clock::now() < settle_by) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(loop.settle_poll_s));
-    if (cancel.load(std::memory_order_relaxed)) return true;
-    drivers::PtzReading r;
-    if (const auto s = driver_->read(r, std::min(settle_by, after(loop.io_timeout_s))); !s.ok()) {
-      fail(s, loop, drivers::Clock::now());
-      return false;
-    }
-    reading_ = r;
-    const bool still = previous && pose_change(*previous, r.pose) <= 1e-6;
-    if (!r.moving && still) return true;
-    previous = r.pose;
+  drivers::SettleOptions options;
+  options.tolerance = kSettleTolerance;
+  options.stable_polls = kStablePolls;
+  options.poll_interval = std::chrono::duration<double>(loop.settle_poll_s);
+  options.read_timeout = std::chrono::duration<double>(loop.io_timeout_s);
+  const drivers::SettleResult settled =
+      drivers::settle(*driver_, after(loop.settle_timeout_s), options, &cancel);
+  if (settled.have_reading) reading_ = settled.reading;
+  if (settled.status.ok()) return true;  // at rest, or cancelled
+  if (settled.status.code != drivers::StatusCode::kTimeout || !settled.have_reading) {
+    fail(settled.status, loop, drivers::Clock::now());
+    return false;
   }
-  last_error_ = "did not settle within " + std::to_string(loop.settle_timeout_s) + " s";
+  last_error_ = "did not settle within " + std::to_string(loop.settle_timeout_s) +
+                " s: " + settled.status.message;
   return true;  // still online: the loop reads the pose it reached next iteration
 }
 

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "fixtures.hpp"
+#include "ptzcov/drivers/settle.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/http_digest.hpp"
@@ -133,7 +134,6 @@ struct Rig {
     cfg.device_url = server->url();
     cfg.username = "admin";
     cfg.password = std::move(password);
-    cfg.poll_interval = 20ms;
     cfg.log = [this](LogLevel, std::string_view m) {
       std::lock_guard lock(log_mu);
       logs.emplace_back(m);
@@ -387,19 +387,22 @@ TEST(OnvifCamera, SettleWaitsForStablePositionAndFlagsStuckMoving) {
   OnvifCamera cam = rig.camera();
   ASSERT_TRUE(cam.connect(in(5s)).ok());
   *polls = 0;
-  drivers::PtzReading r;
-  auto s = cam.settle(r, in(3s));
-  ASSERT_TRUE(s.ok()) << s.message;
-  EXPECT_DOUBLE_EQ(r.pose.pan, -0.864665985);
+  drivers::SettleOptions options;
+  options.poll_interval = 20ms;
+  auto settled = drivers::settle(cam, in(3s), options);
+  ASSERT_TRUE(settled.settled()) << settled.status.message;
+  EXPECT_DOUBLE_EQ(settled.reading.pose.pan, -0.864665985);
   EXPECT_GE(*polls, 6);
 
   *stuck = true;
   const auto start = drivers::Clock::now();
   // Room for several polls even when the sanitizer build runs beside other tests: two stable
   // polls are needed to tell "stuck" from "moving".
-  s = cam.settle(r, start + 2s);
-  EXPECT_EQ(s.code, StatusCode::kTimeout);
-  EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
+  settled = drivers::settle(cam, start + 2s, options);
+  EXPECT_EQ(settled.status.code, StatusCode::kTimeout);
+  EXPECT_TRUE(settled.stuck_moving);
+  EXPECT_NE(settled.status.message.find("still reports MOVING"), std::string::npos)
+      << settled.status.message;
   EXPECT_LT(drivers::Clock::now() - start, 2s + 1s);
 }
 

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "ptzcov/drivers/settle.hpp"
 #include "ptzcov/onvif/http_client.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 
@@ -48,6 +49,12 @@ std::uint16_t free_port() {
 
 drivers::Deadline in(std::chrono::milliseconds d) {
   return drivers::Clock::now() + d;
+}
+
+drivers::SettleOptions settle_options() {
+  drivers::SettleOptions o;
+  o.poll_interval = 50ms;
+  return o;
 }
 
 struct ProcessResult {
@@ -171,7 +178,6 @@ class Camsim : public ::testing::Test {
     cfg.username = "admin";
     cfg.password = std::move(pw);
     cfg.auth = pref;
-    cfg.poll_interval = 50ms;
     return OnvifCamera(std::move(cfg));
   }
 
@@ -245,9 +251,9 @@ TEST_F(Camsim, MoveFollowedToCompletion) {
   m.tilt = -0.4;
   m.zoom = 0.25;
   ASSERT_TRUE(cam.absolute_move(m, in(2s)).ok());
-  drivers::PtzReading r;
-  const auto s = cam.settle(r, in(10s));
-  ASSERT_TRUE(s.ok()) << s.message;
+  const auto settled = drivers::settle(cam, in(10s), settle_options());
+  ASSERT_TRUE(settled.settled()) << settled.status.message;
+  const drivers::PtzReading& r = settled.reading;
   EXPECT_NEAR(r.pose.pan, 0.3, 1e-3);
   EXPECT_NEAR(r.pose.tilt, -0.4, 1e-3);
   EXPECT_NEAR(r.pose.zoom, 0.25, 1e-3);
@@ -301,15 +307,15 @@ TEST_F(Camsim, StuckMovingEndsSettleInTimeout) {
   OnvifCamera cam = camera();
   ASSERT_TRUE(cam.connect(in(5s)).ok());
   inject({{"stuck_moving", true}});
-  drivers::PtzReading r;
   const auto start = drivers::Clock::now();
   // 4 s leaves room for several polls even in the sanitizer build on a loaded CI machine, where
   // one GetStatus round trip has been seen to take over a second; two stable polls are needed
   // to tell "stuck" from "moving". A poll that the deadline cuts short still reports MOVING.
-  const auto s = cam.settle(r, start + 4s);
+  const auto settled = drivers::settle(cam, start + 4s, settle_options());
+  const auto& s = settled.status;
   EXPECT_EQ(s.code, StatusCode::kTimeout) << s.message;
   EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
-  EXPECT_TRUE(r.moving);
+  EXPECT_TRUE(settled.reading.moving);
   EXPECT_LT(drivers::Clock::now() - start, 4s + 1s);
 }
 

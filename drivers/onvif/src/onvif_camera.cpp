@@ -2,7 +2,6 @@
 #include "ptzcov/onvif/onvif_camera.hpp"
 
 #include <cmath>
-#include <thread>
 
 #include "ptzcov/onvif/requests.hpp"
 #include "ptzcov/soap/wsse.hpp"
@@ -208,51 +207,6 @@ Status OnvifCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
   s = parsed(parse_ptz_status(m.body_first, ranges_, r, error), "GetStatus", error);
   if (s.ok()) out = r;
   return s;
-}
-
-namespace {
-std::string settle_timeout_message(bool stuck_moving) {
-  return stuck_moving ? "settle: position stable but the camera still reports MOVING"
-                      : "settle: position still changing at the deadline";
-}
-}  // namespace
-
-Status OnvifCamera::settle(drivers::PtzReading& out, drivers::Deadline deadline) {
-  drivers::PtzReading prev;
-  int stable = 0;
-  bool have_prev = false;
-  bool stuck_moving = false;
-  while (true) {
-    drivers::PtzReading r = prev;
-    if (Status s = read(r, deadline); !s.ok()) {
-      // A poll cut short by the settle deadline is a settle timeout: the caller needs to know
-      // whether the camera was still moving, not that the last GetStatus lost the race.
-      if (s.code == StatusCode::kTimeout && have_prev) {
-        return make(StatusCode::kTimeout, settle_timeout_message(stuck_moving) + " (" +
-                                              s.message + ")");
-      }
-      return s;
-    }
-    out = r;
-    if (have_prev) {
-      const bool same = std::abs(r.pose.pan - prev.pose.pan) <= config_.settle_tolerance &&
-                        std::abs(r.pose.tilt - prev.pose.tilt) <= config_.settle_tolerance &&
-                        std::abs(r.pose.zoom - prev.pose.zoom) <= config_.settle_tolerance;
-      stable = same ? stable + 1 : 0;
-      stuck_moving = same && r.moving;
-      if (stable >= config_.stable_polls && !r.moving) {
-        out.moving = false;
-        return Status::Ok();
-      }
-    }
-    prev = r;
-    have_prev = true;
-    const auto next = drivers::Clock::now() + config_.poll_interval;
-    if (next >= deadline) {
-      return make(StatusCode::kTimeout, settle_timeout_message(stuck_moving));
-    }
-    std::this_thread::sleep_until(next);
-  }
 }
 
 Status OnvifCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline deadline) {

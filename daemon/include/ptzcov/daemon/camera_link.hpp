@@ -17,6 +17,11 @@ namespace ptzcov::daemon {
 
 class CameraLink {
  public:
+  // Settling (drivers::settle): at rest when no axis reports MOVING and the position changes by
+  // at most kSettleTolerance (native units) over kStablePolls polls.
+  static constexpr double kSettleTolerance = 1e-4;
+  static constexpr int kStablePolls = 2;
+
   CameraLink(CameraConfig config, const CameraFactory& factory);
 
   const CameraConfig& config() const noexcept { return config_; }
@@ -35,8 +40,9 @@ class CameraLink {
   // retry_max_s). Returns whether the camera is online with a fresh reading.
   bool refresh(const LoopConfig& loop, drivers::Clock::time_point now);
 
-  // Sends the move and polls until the position is stable and no axis moves, the settle
-  // deadline passes, or `cancel` is set (shutdown must not wait for a slow camera).
+  // Sends the move and polls until the camera is at rest, the settle deadline passes (it stays
+  // online, last_error says so), or `cancel` is set (shutdown must not wait for a slow camera).
+  // False when a call failed (the camera is then offline).
   bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                        const std::atomic<bool>& cancel);
 

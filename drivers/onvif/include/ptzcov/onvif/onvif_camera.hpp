@@ -21,11 +21,6 @@ struct OnvifConfig {
   AuthPreference auth = AuthPreference::kAuto;
   LogSink log;
   HttpLimits limits;
-  // settle(): position considered stable when successive polls differ by at most this much
-  // (in native units) for `stable_polls` polls in a row.
-  double settle_tolerance = 1e-4;
-  int stable_polls = 2;
-  std::chrono::milliseconds poll_interval{100};
 };
 
 class OnvifCamera final : public drivers::PtzCamera {
@@ -40,10 +35,6 @@ class OnvifCamera final : public drivers::PtzCamera {
   drivers::Status snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) override;
   const drivers::DeviceInfo& device_info() const override { return device_; }
   const drivers::PtzRanges& ranges() const override { return ranges_; }
-
-  // Polls GetStatus until the position is stable and no axis reports MOVING. A camera that is
-  // stable but keeps saying MOVING ends in kTimeout at the deadline, naming that.
-  drivers::Status settle(drivers::PtzReading& out, drivers::Deadline deadline);
 
   // What connect() learned, for `ptzcov probe` and the daemon's status page.
   double clock_offset_s() const noexcept { return clock_offset_s_; }  // camera minus us
