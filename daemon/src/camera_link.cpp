@@ -1,7 +1,9 @@
+// CameraLink: connection state with backoff, reads, moves, and the per-camera settle rule.
 #include "ptzcov/daemon/camera_link.hpp"
 
 #include <algorithm>
 
+#include "ptzcov/daemon/log.hpp"
 #include "ptzcov/drivers/settle.hpp"
 
 namespace ptzcov::daemon {
@@ -10,6 +12,13 @@ namespace {
 drivers::Deadline after(double seconds) {
   return drivers::Clock::now() + std::chrono::duration_cast<drivers::Clock::duration>(
                                      std::chrono::duration<double>(seconds));
+}
+
+std::string seconds_text(double s) {
+  std::string t = std::to_string(s);
+  t.erase(t.find_last_not_of('0') + 1);
+  if (t.back() == '.') t.pop_back();
+  return t;
 }
 
 }  // namespace
@@ -42,10 +51,20 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
     fail(s, loop, now);
     return false;
   }
+  if (move_status_stuck_ && !r.moving) {
+    move_status_stuck_ = false;
+    log_info(config_.id + ": reports rest again; its MoveStatus is trusted again");
+  }
+  if (unsettled_ && (!r.moving || move_status_stuck_) && reading_ &&
+      drivers::pose_change(reading_->pose, r.pose) <= kSettleTolerance) {
+    unsettled_ = false;
+    log_info(config_.id + ": at rest again; its moves are waited for again");
+  }
+  if (!move_status_stuck_ && !unsettled_) settle_problem_.clear();
   reading_ = r;
   online_ = true;
   backoff_s_ = 0.0;
-  last_error_.clear();
+  last_error_ = settle_problem_;
   return true;
 }
 
@@ -65,11 +84,14 @@ bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopCon
     fail(s, loop, drivers::Clock::now());
     return false;
   }
+  if (unsettled_) return true;  // not waited for until seen at rest (see the header)
+
   drivers::SettleOptions options;
   options.tolerance = kSettleTolerance;
   options.stable_polls = kStablePolls;
   options.poll_interval = std::chrono::duration<double>(loop.settle_poll_s);
   options.read_timeout = std::chrono::duration<double>(loop.io_timeout_s);
+  options.trust_move_status = !move_status_stuck_;
   const drivers::SettleResult settled =
       drivers::settle(*driver_, after(loop.settle_timeout_s), options, &cancel);
   if (settled.have_reading) reading_ = settled.reading;
@@ -78,9 +100,19 @@ bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopCon
     fail(settled.status, loop, drivers::Clock::now());
     return false;
   }
-  last_error_ = "did not settle within " + std::to_string(loop.settle_timeout_s) +
-                " s: " + settled.status.message;
-  return true;  // still online: the loop reads the pose it reached next iteration
+  // Not at rest by the deadline: still online; the loop reads the pose it reached next iteration.
+  const std::string what = "did not settle within " + seconds_text(loop.settle_timeout_s) +
+                           " s: " + settled.status.message;
+  if (settled.stuck_moving) {
+    move_status_stuck_ = true;
+    settle_problem_ = what + "; its rest is judged by position alone until it reports rest";
+  } else {
+    unsettled_ = true;
+    settle_problem_ = what + "; its moves are not waited for until it is seen at rest";
+  }
+  log_warning(config_.id + ": " + settle_problem_);
+  last_error_ = settle_problem_;
+  return true;
 }
 
 }  // namespace ptzcov::daemon

@@ -72,6 +72,8 @@ IterationReport ControlLoop::step() {
       report.cameras[i].io_errors = links_[i].io_errors();
       report.cameras[i].online = links_[i].online();
       report.cameras[i].last_error = links_[i].last_error();
+      report.cameras[i].move_status_stuck = links_[i].move_status_stuck();
+      report.cameras[i].unsettled = links_[i].unsettled();
     }
     return report;
   };

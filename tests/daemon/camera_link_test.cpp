@@ -150,5 +150,61 @@ TEST(CameraLink, CancelEndsTheSettleWait) {
   EXPECT_LE(rig.reads() - before, 1);
 }
 
+// A camera whose MoveStatus stays MOVING: the first settle runs to settle_timeout_s and says so;
+// after that its rest is judged by position alone, so it costs no more than a healthy camera.
+TEST(CameraLink, StuckMoveStatusIsJudgedByPositionAfterTheFirstTimeout) {
+  Rig rig;
+  ASSERT_TRUE(rig.refresh());
+  rig.cam->set_faults({.stuck_moving = true});
+  EXPECT_TRUE(rig.move(to(0.0, 0.0, 0.5)));  // where it is: only MoveStatus keeps it "moving"
+  EXPECT_TRUE(rig.link->online());
+  EXPECT_NE(rig.link->last_error().find("still reports MOVING"), std::string::npos)
+      << rig.link->last_error();
+  EXPECT_TRUE(rig.link->move_status_stuck());
+  EXPECT_FALSE(rig.link->unsettled());
+
+  const auto before = rig.reads();
+  EXPECT_TRUE(rig.move(to(0.2, 0.0, 0.5)));
+  // 8 reads to arrive (as above), then two stable ones: no wait for the timeout.
+  EXPECT_LE(rig.reads() - before, 9 + 2);
+  EXPECT_DOUBLE_EQ(rig.link->reading()->pose.pan, 0.2);
+  EXPECT_TRUE(rig.link->online());
+
+  // It reports rest again: MoveStatus is trusted again, the problem is gone.
+  rig.cam->set_faults({});
+  ASSERT_TRUE(rig.refresh());
+  EXPECT_FALSE(rig.link->move_status_stuck());
+  EXPECT_TRUE(rig.link->last_error().empty()) << rig.link->last_error();
+}
+
+// A camera still moving at settle_timeout_s is not waited for again until it is seen at rest.
+TEST(CameraLink, CameraStillMovingAtTheTimeoutIsNotWaitedForUntilSeenAtRest) {
+  fake::Options slow;
+  slow.speed.pan = 0.01;  // 5e-4 native per call: far above the settle tolerance, 2000 calls to go
+  Rig rig(slow);
+  ASSERT_TRUE(rig.refresh());
+  EXPECT_TRUE(rig.move(to(1.0, 0.0, 0.5)));
+  EXPECT_TRUE(rig.link->online());
+  EXPECT_NE(rig.link->last_error().find("still changing"), std::string::npos)
+      << rig.link->last_error();
+  EXPECT_TRUE(rig.link->unsettled());
+
+  auto before = rig.reads();
+  EXPECT_TRUE(rig.move(to(0.9, 0.0, 0.5)));
+  EXPECT_EQ(rig.reads(), before);  // sent, not waited for
+  EXPECT_EQ(rig.cam->calls().moves, 2);
+
+  rig.jump->store(1000.0);  // it arrives
+  ASSERT_TRUE(rig.refresh());
+  EXPECT_TRUE(rig.link->unsettled());  // not yet: the last read was far from here
+  ASSERT_TRUE(rig.refresh());          // same position twice, not moving: at rest
+  EXPECT_FALSE(rig.link->unsettled());
+  EXPECT_TRUE(rig.link->last_error().empty()) << rig.link->last_error();
+  before = rig.reads();
+  EXPECT_TRUE(rig.move(to(0.9 - 5e-3, 0.0, 0.5)));  // waited for again: 10 calls to arrive
+  EXPECT_GE(rig.reads() - before, 10);
+  EXPECT_DOUBLE_EQ(rig.link->reading()->pose.pan, 0.9 - 5e-3);
+}
+
 }  // namespace
 }  // namespace ptzcov

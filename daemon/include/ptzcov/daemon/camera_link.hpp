@@ -1,5 +1,21 @@
 // CameraLink: one configured camera as the loop sees it: its driver, online/offline state with
-// retry backoff, the last reading and the last error. Every call is bounded by a deadline.
+// retry backoff, the last reading and the last error, and its settling. Every call is bounded by
+// a deadline.
+//
+// Settling is per camera: the loop waits for every camera's move_and_settle concurrently, so the
+// rule below bounds what one misbehaving camera costs the others.
+// - At rest: no axis reports MOVING and the position changes by at most kSettleTolerance over
+//   kStablePolls polls (drivers::settle). The wait ends at settle_timeout_s.
+// - A camera that reaches settle_timeout_s with its position stable but MOVING still reported has
+//   proved its MoveStatus stuck (move_status_stuck()): from then on its rest is judged by the
+//   position alone, until a read shows it not MOVING again.
+// - A camera that reaches settle_timeout_s with its position still changing is unsettled
+//   (unsettled()): its moves are sent but not waited for, so the iteration goes on without it and
+//   the next one reads where it got to, until a refresh sees it at rest (not MOVING, unless its
+//   MoveStatus is stuck, and the same position as the previous read).
+// Either way the camera stays online and last_error() says what happened; a timeout thus costs
+// the loop one settle_timeout_s, not one per iteration.
+
 #pragma once
 
 #include <atomic>
@@ -17,8 +33,7 @@ namespace ptzcov::daemon {
 
 class CameraLink {
  public:
-  // Settling (drivers::settle): at rest when no axis reports MOVING and the position changes by
-  // at most kSettleTolerance (native units) over kStablePolls polls.
+  // Native units: a camera whose position changes by less than this between polls is still.
   static constexpr double kSettleTolerance = 1e-4;
   static constexpr int kStablePolls = 2;
 
@@ -26,9 +41,12 @@ class CameraLink {
 
   const CameraConfig& config() const noexcept { return config_; }
   bool online() const noexcept { return online_; }
+  // The last failure; while online, the standing settle problem, else empty.
   const std::string& last_error() const noexcept { return last_error_; }
   const std::optional<drivers::PtzReading>& reading() const noexcept { return reading_; }
   std::int64_t io_errors() const noexcept { return io_errors_; }  // failed calls so far
+  bool move_status_stuck() const noexcept { return move_status_stuck_; }
+  bool unsettled() const noexcept { return unsettled_; }
 
   // Whether `other` reaches the same device the same way (a new calibration or sensing
   // override does not need a new connection).
@@ -40,9 +58,9 @@ class CameraLink {
   // retry_max_s). Returns whether the camera is online with a fresh reading.
   bool refresh(const LoopConfig& loop, drivers::Clock::time_point now);
 
-  // Sends the move and polls until the camera is at rest, the settle deadline passes (it stays
-  // online, last_error says so), or `cancel` is set (shutdown must not wait for a slow camera).
-  // False when a call failed (the camera is then offline).
+  // Sends the move and waits for rest by the rule above, or
+  // until `cancel` is set (shutdown must not wait for a slow camera). False when a call failed
+  // (the camera is then offline).
   bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                        const std::atomic<bool>& cancel);
 
@@ -54,6 +72,9 @@ class CameraLink {
   bool connected_ = false;
   bool online_ = false;
   std::string last_error_;
+  std::string settle_problem_;  // why the camera is stuck or unsettled
+  bool move_status_stuck_ = false;
+  bool unsettled_ = false;
   std::optional<drivers::PtzReading> reading_;
   drivers::Clock::time_point retry_at_{};
   double backoff_s_ = 0.0;

@@ -30,6 +30,10 @@ struct CameraReport {
   double target_half_angle = 0.0;
   double cell_mass = 0.0;
   std::int64_t io_errors = 0;  // the camera's failed calls so far
+  // The settle rule's state (camera_link.hpp): MoveStatus proved stuck (rest judged by position
+  // alone), or still moving at the last settle deadline (its moves are not waited for).
+  bool move_status_stuck = false;
+  bool unsettled = false;
 };
 
 struct IterationReport {
