@@ -1,4 +1,5 @@
-// CameraLink: connection state with backoff, reads, moves, and the per-camera settle rule.
+// CameraLink: connection state with backoff, reads, moves, the per-camera settle rule, and the
+// calibration cut to the advertised ranges.
 #include "ptzcov/daemon/camera_link.hpp"
 
 #include <algorithm>
@@ -24,7 +25,9 @@ std::string seconds_text(double s) {
 }  // namespace
 
 CameraLink::CameraLink(CameraConfig config, const CameraFactory& factory)
-    : config_(std::move(config)), driver_(factory(config_)) {}
+    : config_(std::move(config)), driver_(factory(config_)) {
+  fit_.calibration = config_.calibration;
+}
 
 void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                       drivers::Clock::time_point now) {
@@ -37,6 +40,20 @@ void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                         std::chrono::duration<double>(backoff_s_));
 }
 
+void CameraLink::fit_ranges() {
+  fit_ = drivers::fit_calibration(config_.calibration, driver_->ranges());
+  if (fit_.mismatches == logged_mismatches_) return;
+  for (const auto& m : fit_.mismatches) log_warning(config_.id + ": " + m);
+  logged_mismatches_ = fit_.mismatches;
+}
+
+std::string CameraLink::standing() const {
+  if (!settle_problem_.empty()) return settle_problem_;
+  std::string text;
+  for (const auto& m : fit_.mismatches) text += (text.empty() ? "" : "; ") + m;
+  return text;
+}
+
 bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now) {
   if (!connected_) {
     if (now < retry_at_) return false;
@@ -45,6 +62,7 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
       return false;
     }
     connected_ = true;
+    fit_ranges();
   }
   drivers::PtzReading r;
   if (const auto s = driver_->read(r, after(loop.io_timeout_s)); !s.ok()) {
@@ -64,7 +82,7 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
   reading_ = r;
   online_ = true;
   backoff_s_ = 0.0;
-  last_error_ = settle_problem_;
+  last_error_ = standing();
   return true;
 }
 
@@ -76,11 +94,18 @@ bool CameraLink::same_connection(const CameraConfig& other) const {
 
 void CameraLink::update_config(CameraConfig config) {
   config_ = std::move(config);
+  if (connected_) {
+    fit_ranges();
+  } else {
+    fit_.calibration = config_.calibration;
+  }
 }
 
 bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                                  const std::atomic<bool>& cancel) {
-  if (const auto s = driver_->absolute_move(move, after(loop.io_timeout_s)); !s.ok()) {
+  const drivers::MoveRequest clamped = fit_.clamp(move);
+  if (!clamped.pan && !clamped.tilt && !clamped.zoom) return true;  // no axis it can move
+  if (const auto s = driver_->absolute_move(clamped, after(loop.io_timeout_s)); !s.ok()) {
     fail(s, loop, drivers::Clock::now());
     return false;
   }

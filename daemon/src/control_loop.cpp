@@ -74,6 +74,7 @@ IterationReport ControlLoop::step() {
       report.cameras[i].last_error = links_[i].last_error();
       report.cameras[i].move_status_stuck = links_[i].move_status_stuck();
       report.cameras[i].unsettled = links_[i].unsettled();
+      report.cameras[i].range_mismatches = links_[i].range_mismatches();
     }
     return report;
   };
@@ -90,7 +91,7 @@ IterationReport ControlLoop::step() {
     r.online = link.online();
     r.last_error = link.last_error();
     if (!link.online() || !link.reading()) continue;
-    const auto& cal = link.config().calibration;
+    const auto& cal = link.calibration();  // cut to what the camera advertises
     const drivers::ModelPose pose = drivers::to_model(cal, link.reading()->pose);
     r.native = link.reading()->pose;
     r.direction = pose.v;
@@ -120,7 +121,7 @@ IterationReport ControlLoop::step() {
   std::vector<drivers::MoveRequest> moves(online.size());
   for (std::size_t k = 0; k < online.size(); ++k) {
     CameraReport& r = report.cameras[online[k]];
-    const auto& cal = links_[online[k]].config().calibration;
+    const auto& cal = links_[online[k]].calibration();
     const coverage::Camera& next = law.next[k];
     r.cell_mass = law.start.cells[k].mass;
     const drivers::NativePose target =

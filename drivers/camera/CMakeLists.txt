@@ -4,6 +4,7 @@ add_library(ptzcov_camera
   src/status.cpp
   src/calibration.cpp
   src/calibration_json.cpp
+  src/calibration_fit.cpp
   src/motion.cpp
   src/settle.cpp)
 target_include_directories(ptzcov_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,9 +6,11 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
+#include "log_capture.hpp"
 #include "ptzcov/daemon/camera_link.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
@@ -204,6 +206,64 @@ TEST(CameraLink, CameraStillMovingAtTheTimeoutIsNotWaitedForUntilSeenAtRest) {
   EXPECT_TRUE(rig.move(to(0.9 - 5e-3, 0.0, 0.5)));  // waited for again: 10 calls to arrive
   EXPECT_GE(rig.reads() - before, 10);
   EXPECT_DOUBLE_EQ(rig.link->reading()->pose.pan, 0.9 - 5e-3);
+}
+
+// The calibration asks for pan -1..1, the camera advertises -0.5..0.5: targets are clamped into
+// the overlap instead of being refused (which took the camera offline at every move).
+TEST(CameraLink, TargetsOutsideTheAdvertisedRangeAreClampedNotRefused) {
+  fake::Options narrow;
+  narrow.ranges.pan = std::array{-0.5, 0.5};
+  Rig rig(narrow);
+  ASSERT_TRUE(rig.refresh());
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(rig.move(to(0.9, -0.5, 0.5))) << rig.link->last_error();
+    EXPECT_TRUE(rig.refresh()) << rig.link->last_error();
+  }
+  EXPECT_TRUE(rig.link->online());
+  EXPECT_EQ(rig.link->io_errors(), 0);
+  EXPECT_EQ(rig.cam->calls().connects, 1);
+  EXPECT_DOUBLE_EQ(rig.cam->position().pan, 0.5);
+  // Reported, and the calibration the loop computes with is the camera's.
+  ASSERT_EQ(rig.link->range_mismatches().size(), 1u);
+  EXPECT_EQ(rig.link->range_mismatches()[0].rfind("pan: calibrated native -1..1 exceeds", 0), 0u);
+  EXPECT_EQ(rig.link->last_error(), rig.link->range_mismatches()[0]);
+  EXPECT_DOUBLE_EQ(rig.link->calibration().pan.angle_hi(), std::numbers::pi / 2);
+  EXPECT_DOUBLE_EQ(rig.link->config().calibration.pan.angle_hi(), std::numbers::pi);
+}
+
+// A new calibration (same device) is cut again; reported once however often it reconnects.
+TEST(CameraLink, RangeMismatchIsLoggedOnceAndRefitOnANewCalibration) {
+  fake::Options narrow;
+  narrow.ranges.zoom = std::array{0.0, 0.5};
+  Rig rig(narrow);
+  test::LogCapture log;
+  const auto t0 = Clock::now();
+  ASSERT_TRUE(rig.refresh(t0));
+  for (int k = 1; k <= 3; ++k) {  // drop and reconnect
+    rig.cam->set_faults({.offline = true});
+    EXPECT_FALSE(rig.refresh(t0 + std::chrono::seconds(10 * k)));
+    rig.cam->set_faults({});
+    ASSERT_TRUE(rig.refresh(t0 + std::chrono::seconds(10 * k + 5)));
+  }
+  EXPECT_EQ(rig.cam->calls().connects, 4);
+  EXPECT_EQ(log.count(daemon::LogLevel::kWarning, "cam1: ", "zoom: calibrated native 0..1"), 1);
+
+  daemon::CameraConfig smaller = rig.config;
+  smaller.calibration.zoom.points = {{0.0, 0.2}, {0.5, 0.05}};
+  ASSERT_TRUE(rig.link->same_connection(smaller));
+  rig.link->update_config(smaller);
+  EXPECT_TRUE(rig.link->range_mismatches().empty());
+  EXPECT_DOUBLE_EQ(rig.link->calibration().zoom.native_max(), 0.5);
+}
+
+TEST(CameraLink, ADifferentFakeDeviceIsADifferentConnection) {
+  Rig rig;
+  daemon::CameraConfig other = rig.config;
+  other.fake.speed.pan = 3.0;
+  EXPECT_FALSE(rig.link->same_connection(other));
+  other = rig.config;
+  other.params.R = 9.0;
+  EXPECT_TRUE(rig.link->same_connection(other));
 }
 
 }  // namespace

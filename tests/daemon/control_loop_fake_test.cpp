@@ -1,7 +1,7 @@
 // The control loop on the fake driver: the demo room's three cameras as `camsim --print-config`
 // describes them, with "driver": "fake", in-process, no sleeps longer than a poll. It converges
-// as the offline law predicts with H never decreasing; neither a stuck camera nor a dead one
-// stalls it.
+// as the offline law predicts with H never decreasing; a stuck camera, a dead one and a
+// calibration wider than the camera neither stall nor flap it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "log_capture.hpp"
 #include "ptzcov/camsim/ptzcovd_config.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
@@ -179,6 +180,32 @@ TEST(ControlLoopFake, ACameraDyingMidRunLeavesTheLoopAndTheOthersGoing) {
   EXPECT_EQ(back.model_camera_ids.size(), 3u);
   const auto rest = run(loop);
   EXPECT_TRUE(rest.back().converged);
+}
+
+// cam1 advertises zoom 0.2..1 where its calibration says 0..1, and the law wants it wide (zoom
+// 0): the targets stay inside what it advertises, it never goes offline, the mismatch is
+// logged once.
+TEST(ControlLoopFake, ACalibrationWiderThanTheCameraIsClampedReportedOnceAndDoesNotFlap) {
+  FakeSite site([](json& doc) {
+    doc["cameras"][0]["fake"]["ranges"] = {{"zoom", {0.2, 1.0}}};
+    doc["cameras"][0]["fake"]["initial"]["zoom"] = 0.3;
+  });
+  test::LogCapture log;
+  daemon::ControlLoop loop(site.config, site.factory);
+  const auto reports = run(loop);
+  EXPECT_TRUE(reports.back().converged);
+  for (const auto& r : reports) {
+    ASSERT_TRUE(r.cameras[0].target_native.has_value());
+    EXPECT_GE(r.cameras[0].target_native->zoom, 0.2);
+    ASSERT_EQ(r.cameras[0].range_mismatches.size(), 1u);
+    EXPECT_TRUE(r.cameras[1].range_mismatches.empty());
+  }
+  EXPECT_EQ(reports.back().cameras[0].io_errors, 0);
+  EXPECT_EQ(site.cams.at("cam1")->calls().connects, 1);
+  EXPECT_NEAR(reports.back().cameras[0].native->zoom, 0.2, 1e-9);  // as wide as it goes
+  EXPECT_EQ(log.count(daemon::LogLevel::kWarning, "cam1: ", "zoom: calibrated native 0..1"), 1);
+  EXPECT_NE(reports.back().cameras[0].last_error.find("advertised 0.2..1"), std::string::npos)
+      << reports.back().cameras[0].last_error;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // CameraLink: one configured camera as the loop sees it: its driver, online/offline state with
-// retry backoff, the last reading and the last error, and its settling. Every call is bounded by
-// a deadline.
+// retry backoff, the last reading and the last error, its settling, and its calibration cut to
+// the ranges the camera advertises. Every call is bounded by a deadline.
 //
 // Settling is per camera: the loop waits for every camera's move_and_settle concurrently, so the
 // rule below bounds what one misbehaving camera costs the others.
@@ -15,7 +15,12 @@
 //   MoveStatus is stuck, and the same position as the previous read).
 // Either way the camera stays online and last_error() says what happened; a timeout thus costs
 // the loop one settle_timeout_s, not one per iteration.
-
+//
+// Ranges: on connect, each axis of the calibration is cut to its overlap with the range the
+// camera advertises (drivers::fit_calibration). calibration() is the cut one, the one the loop
+// computes targets with, and moves are clamped into the overlap, so a calibration that asks for
+// more than the camera allows is reported once (log and range_mismatches()) instead of failing
+// every move and taking the camera offline again and again.
 #pragma once
 
 #include <atomic>
@@ -24,9 +29,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ptzcov/daemon/camera_factory.hpp"
 #include "ptzcov/daemon/config.hpp"
+#include "ptzcov/drivers/calibration_fit.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
 
 namespace ptzcov::daemon {
@@ -41,12 +48,15 @@ class CameraLink {
 
   const CameraConfig& config() const noexcept { return config_; }
   bool online() const noexcept { return online_; }
-  // The last failure; while online, the standing settle problem, else empty.
+  // The last failure; while online, the standing problem (settling, ranges), else empty.
   const std::string& last_error() const noexcept { return last_error_; }
   const std::optional<drivers::PtzReading>& reading() const noexcept { return reading_; }
   std::int64_t io_errors() const noexcept { return io_errors_; }  // failed calls so far
   bool move_status_stuck() const noexcept { return move_status_stuck_; }
   bool unsettled() const noexcept { return unsettled_; }
+  // The configured calibration, cut to the advertised ranges once connected.
+  const drivers::Calibration& calibration() const noexcept { return fit_.calibration; }
+  const std::vector<std::string>& range_mismatches() const noexcept { return fit_.mismatches; }
 
   // Whether `other` reaches the same device the same way (a new calibration or sensing
   // override does not need a new connection).
@@ -58,7 +68,7 @@ class CameraLink {
   // retry_max_s). Returns whether the camera is online with a fresh reading.
   bool refresh(const LoopConfig& loop, drivers::Clock::time_point now);
 
-  // Sends the move and waits for rest by the rule above, or
+  // Sends the move (clamped into the advertised ranges) and waits for rest by the rule above, or
   // until `cancel` is set (shutdown must not wait for a slow camera). False when a call failed
   // (the camera is then offline).
   bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
@@ -66,9 +76,13 @@ class CameraLink {
 
  private:
   void fail(const drivers::Status& status, const LoopConfig& loop, drivers::Clock::time_point now);
+  void fit_ranges();             // after connect or a new calibration
+  std::string standing() const;  // last_error while online
 
   CameraConfig config_;
   std::unique_ptr<drivers::PtzCamera> driver_;
+  drivers::CalibrationFit fit_;
+  std::vector<std::string> logged_mismatches_;  // reported once, not at every reconnect
   bool connected_ = false;
   bool online_ = false;
   std::string last_error_;

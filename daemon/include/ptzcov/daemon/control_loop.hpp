@@ -34,6 +34,8 @@ struct CameraReport {
   // alone), or still moving at the last settle deadline (its moves are not waited for).
   bool move_status_stuck = false;
   bool unsettled = false;
+  // Where its calibration asks for more than the camera advertises (targets are kept inside).
+  std::vector<std::string> range_mismatches;
 };
 
 struct IterationReport {
