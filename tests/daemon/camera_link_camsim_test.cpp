@@ -2,6 +2,7 @@
 // daemon from a camera's misbehaviour, injected through camsim's fault endpoint.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 
 #include <nlohmann/json.hpp>
@@ -84,6 +85,32 @@ TEST_F(CameraLinkCamsim, StatusWithoutPositionIsAnErrorNotAPose) {
   EXPECT_FALSE(fresh.refresh(config_->loop, drivers::Clock::now()));
   EXPECT_FALSE(fresh.reading().has_value());
   EXPECT_NE(fresh.last_error().find("Position"), std::string::npos) << fresh.last_error();
+}
+
+// A calibration wider than what camsim advertises (pan -1.2..1.2 for the simulated -1..1, the same
+// map extended): the link keeps targets inside instead of sending moves the camera refuses.
+TEST_F(CameraLinkCamsim, CalibrationWiderThanTheAdvertisedRangeIsClampedNotRefused) {
+  daemon::CameraConfig wide = cam1();
+  drivers::AxisMap& pan = wide.calibration.pan;
+  const double per_native =
+      (pan.angle_at_max - pan.angle_at_min) / (pan.native_max - pan.native_min);
+  pan = {-1.2, 1.2, pan.angle_at_min - 0.2 * per_native, pan.angle_at_max + 0.2 * per_native};
+  daemon::CameraLink link(wide, daemon::make_onvif_camera);
+  ASSERT_TRUE(link.refresh(config_->loop, drivers::Clock::now())) << link.last_error();
+  ASSERT_EQ(link.range_mismatches().size(), 1u);
+  EXPECT_EQ(link.range_mismatches()[0].rfind("pan: calibrated native -1.2..1.2 exceeds", 0), 0u)
+      << link.range_mismatches()[0];
+  drivers::MoveRequest m;
+  m.pan = 1.1;
+  m.tilt = -0.5;
+  auto loop = config_->loop;
+  loop.settle_poll_s = 0.05;
+  loop.settle_timeout_s = 10.0;
+  EXPECT_TRUE(link.move_and_settle(m, loop, std::atomic<bool>{false})) << link.last_error();
+  EXPECT_TRUE(link.online());
+  EXPECT_EQ(link.io_errors(), 0);
+  ASSERT_TRUE(link.reading().has_value());
+  EXPECT_NEAR(link.reading()->pose.pan, 1.0, 1e-6);
 }
 
 }  // namespace
