@@ -2,6 +2,7 @@
 # the service object the API calls.
 add_library(ptzcov_daemon
   src/accepted_state.cpp
+  src/camera_factory.cpp
   src/camera_link.cpp
   src/config.cpp
   src/config_book.cpp
@@ -15,5 +16,5 @@ add_library(ptzcov_daemon
   src/state_store.cpp
   src/tokens.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif
+target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif ptzcov_fake
                                     PRIVATE ptzcov_flags ptzcov_fields ptzcov_camera_model ptzcov_scenario ptzcov_render ptzcov_soap)

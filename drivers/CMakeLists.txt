@@ -1,6 +1,7 @@
 # Camera drivers: one subdirectory per component, each a target (the interface and calibration,
-# SOAP, the ONVIF client, the ONVIF camera simulator).
+# SOAP, the ONVIF client, the ONVIF camera simulator, the in-process fake driver).
 add_subdirectory(camera)
+add_subdirectory(fake)
 add_subdirectory(soap)
 add_subdirectory(onvif)
 add_subdirectory(camsim)

@@ -1,10 +1,11 @@
+// CameraLink: connection state with backoff, reads, moves, the per-camera settle rule, and the
+// calibration cut to the advertised ranges.
 #include "ptzcov/daemon/camera_link.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <thread>
 
-#include "ptzcov/onvif/onvif_camera.hpp"
+#include "ptzcov/daemon/log.hpp"
+#include "ptzcov/drivers/settle.hpp"
 
 namespace ptzcov::daemon {
 namespace {
@@ -14,23 +15,19 @@ drivers::Deadline after(double seconds) {
                                      std::chrono::duration<double>(seconds));
 }
 
-double pose_change(const drivers::NativePose& a, const drivers::NativePose& b) {
-  return std::max({std::abs(a.pan - b.pan), std::abs(a.tilt - b.tilt), std::abs(a.zoom - b.zoom)});
+std::string seconds_text(double s) {
+  std::string t = std::to_string(s);
+  t.erase(t.find_last_not_of('0') + 1);
+  if (t.back() == '.') t.pop_back();
+  return t;
 }
 
 }  // namespace
 
-std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config) {
-  onvif::OnvifConfig c;
-  c.device_url = config.url;
-  c.username = config.user;
-  c.password = config.password;
-  c.profile_token = config.profile;
-  return std::make_unique<onvif::OnvifCamera>(std::move(c));
-}
-
 CameraLink::CameraLink(CameraConfig config, const CameraFactory& factory)
-    : config_(std::move(config)), driver_(factory(config_)) {}
+    : config_(std::move(config)), driver_(factory(config_)) {
+  fit_.calibration = config_.calibration;
+}
 
 void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                       drivers::Clock::time_point now) {
@@ -43,6 +40,20 @@ void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                         std::chrono::duration<double>(backoff_s_));
 }
 
+void CameraLink::fit_ranges() {
+  fit_ = drivers::fit_calibration(config_.calibration, driver_->ranges());
+  if (fit_.mismatches == logged_mismatches_) return;
+  for (const auto& m : fit_.mismatches) log_warning(config_.id + ": " + m);
+  logged_mismatches_ = fit_.mismatches;
+}
+
+std::string CameraLink::standing() const {
+  if (!settle_problem_.empty()) return settle_problem_;
+  std::string text;
+  for (const auto& m : fit_.mismatches) text += (text.empty() ? "" : "; ") + m;
+  return text;
+}
+
 bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now) {
   if (!connected_) {
     if (now < retry_at_) return false;
@@ -51,55 +62,82 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
       return false;
     }
     connected_ = true;
+    fit_ranges();
   }
   drivers::PtzReading r;
   if (const auto s = driver_->read(r, after(loop.io_timeout_s)); !s.ok()) {
     fail(s, loop, now);
     return false;
   }
+  if (move_status_stuck_ && !r.moving) {
+    move_status_stuck_ = false;
+    log_info(config_.id + ": reports rest again; its MoveStatus is trusted again");
+  }
+  if (unsettled_ && (!r.moving || move_status_stuck_) && reading_ &&
+      drivers::pose_change(reading_->pose, r.pose) <= kSettleTolerance) {
+    unsettled_ = false;
+    log_info(config_.id + ": at rest again; its moves are waited for again");
+  }
+  if (!move_status_stuck_ && !unsettled_) settle_problem_.clear();
   reading_ = r;
   online_ = true;
   backoff_s_ = 0.0;
-  last_error_.clear();
+  last_error_ = standing();
   return true;
 }
 
 bool CameraLink::same_connection(const CameraConfig& other) const {
   return config_.id == other.id && config_.driver == other.driver && config_.url == other.url &&
          config_.user == other.user && config_.password == other.password &&
-         config_.profile == other.profile;
+         config_.profile == other.profile && config_.fake == other.fake;
 }
 
 void CameraLink::update_config(CameraConfig config) {
   config_ = std::move(config);
+  if (connected_) {
+    fit_ranges();
+  } else {
+    fit_.calibration = config_.calibration;
+  }
 }
 
 bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                                  const std::atomic<bool>& cancel) {
-  const auto now = drivers::Clock::now();
-  if (const auto s = driver_->absolute_move(move, after(loop.io_timeout_s)); !s.ok()) {
-    fail(s, loop, now);
+  const drivers::MoveRequest clamped = fit_.clamp(move);
+  if (!clamped.pan && !clamped.tilt && !clamped.zoom) return true;  // no axis it can move
+  if (const auto s = driver_->absolute_move(clamped, after(loop.io_timeout_s)); !s.ok()) {
+    fail(s, loop, drivers::Clock::now());
     return false;
   }
-  // Settled when nothing reports MOVING and the position stopped changing: cameras that
-  // report MoveStatus wrongly are common, so neither signal is trusted alone.
-  const drivers::Deadline settle_by = after(loop.settle_timeout_s);
-  std::optional<drivers::NativePose> previous;
-  while (drivers::Clock::now() < settle_by) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(loop.settle_poll_s));
-    if (cancel.load(std::memory_order_relaxed)) return true;
-    drivers::PtzReading r;
-    if (const auto s = driver_->read(r, std::min(settle_by, after(loop.io_timeout_s))); !s.ok()) {
-      fail(s, loop, drivers::Clock::now());
-      return false;
-    }
-    reading_ = r;
-    const bool still = previous && pose_change(*previous, r.pose) <= 1e-6;
-    if (!r.moving && still) return true;
-    previous = r.pose;
+  if (unsettled_) return true;  // not waited for until seen at rest (see the header)
+
+  drivers::SettleOptions options;
+  options.tolerance = kSettleTolerance;
+  options.stable_polls = kStablePolls;
+  options.poll_interval = std::chrono::duration<double>(loop.settle_poll_s);
+  options.read_timeout = std::chrono::duration<double>(loop.io_timeout_s);
+  options.trust_move_status = !move_status_stuck_;
+  const drivers::SettleResult settled =
+      drivers::settle(*driver_, after(loop.settle_timeout_s), options, &cancel);
+  if (settled.have_reading) reading_ = settled.reading;
+  if (settled.status.ok()) return true;  // at rest, or cancelled
+  if (settled.status.code != drivers::StatusCode::kTimeout || !settled.have_reading) {
+    fail(settled.status, loop, drivers::Clock::now());
+    return false;
   }
-  last_error_ = "did not settle within " + std::to_string(loop.settle_timeout_s) + " s";
-  return true;  // still online: the loop reads the pose it reached next iteration
+  // Not at rest by the deadline: still online; the loop reads the pose it reached next iteration.
+  const std::string what = "did not settle within " + seconds_text(loop.settle_timeout_s) +
+                           " s: " + settled.status.message;
+  if (settled.stuck_moving) {
+    move_status_stuck_ = true;
+    settle_problem_ = what + "; its rest is judged by position alone until it reports rest";
+  } else {
+    unsettled_ = true;
+    settle_problem_ = what + "; its moves are not waited for until it is seen at rest";
+  }
+  log_warning(config_.id + ": " + settle_problem_);
+  last_error_ = settle_problem_;
+  return true;
 }
 
 }  // namespace ptzcov::daemon

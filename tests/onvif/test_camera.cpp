@@ -1,10 +1,12 @@
 // OnvifCamera end to end over loopback against a scripted camera serving the recorded fixtures.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
 
 #include "fixtures.hpp"
+#include "ptzcov/drivers/settle.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/http_digest.hpp"
@@ -132,7 +134,6 @@ struct Rig {
     cfg.device_url = server->url();
     cfg.username = "admin";
     cfg.password = std::move(password);
-    cfg.poll_interval = 20ms;
     cfg.log = [this](LogLevel, std::string_view m) {
       std::lock_guard lock(log_mu);
       logs.emplace_back(m);
@@ -386,20 +387,62 @@ TEST(OnvifCamera, SettleWaitsForStablePositionAndFlagsStuckMoving) {
   OnvifCamera cam = rig.camera();
   ASSERT_TRUE(cam.connect(in(5s)).ok());
   *polls = 0;
-  drivers::PtzReading r;
-  auto s = cam.settle(r, in(3s));
-  ASSERT_TRUE(s.ok()) << s.message;
-  EXPECT_DOUBLE_EQ(r.pose.pan, -0.864665985);
+  drivers::SettleOptions options;
+  options.poll_interval = 20ms;
+  auto settled = drivers::settle(cam, in(3s), options);
+  ASSERT_TRUE(settled.settled()) << settled.status.message;
+  EXPECT_DOUBLE_EQ(settled.reading.pose.pan, -0.864665985);
   EXPECT_GE(*polls, 6);
 
   *stuck = true;
   const auto start = drivers::Clock::now();
   // Room for several polls even when the sanitizer build runs beside other tests: two stable
   // polls are needed to tell "stuck" from "moving".
-  s = cam.settle(r, start + 2s);
-  EXPECT_EQ(s.code, StatusCode::kTimeout);
-  EXPECT_NE(s.message.find("still reports MOVING"), std::string::npos) << s.message;
+  settled = drivers::settle(cam, start + 2s, options);
+  EXPECT_EQ(settled.status.code, StatusCode::kTimeout);
+  EXPECT_TRUE(settled.stuck_moving);
+  EXPECT_NE(settled.status.message.find("still reports MOVING"), std::string::npos)
+      << settled.status.message;
   EXPECT_LT(drivers::Clock::now() - start, 2s + 1s);
+}
+
+// ONVIF lets GetStatus omit the Position (and each of its axes). For an axis the camera
+// advertises, that is an error naming the element, never a pose made up of zeros.
+TEST(OnvifCamera, StatusWithoutThePositionOfAnAdvertisedAxisIsABadResponse) {
+  Rig rig;
+  auto drop = std::make_shared<std::atomic<int>>(0);  // 1: Position, 2: Position/Zoom
+  rig.cam->hook = [drop](const ServerRequest& r) -> std::optional<ServerReply> {
+    if (r.soap_op != "GetStatus" || drop->load() == 0) return std::nullopt;
+    std::string xml = test::agsh("GetStatus.xml");
+    const auto cut = [&xml](const std::string& open, const std::string& close) {
+      const auto from = xml.find(open);
+      xml.erase(from, xml.find(close, from) + close.size() - from);
+    };
+    if (drop->load() == 1) cut("<tt:Position>", "</tt:Position>");
+    if (drop->load() == 2) cut("<tt:Zoom space=", "</tt:Zoom>");
+    return ServerReply::soap(xml);
+  };
+  rig.start();
+  OnvifCamera cam = rig.camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  ASSERT_TRUE(cam.ranges().zoom.present());
+  drivers::PtzReading r;
+  r.pose = {0.5, 0.5, 0.5};
+
+  drop->store(1);
+  auto s = cam.read(r, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kBadResponse) << s.message;
+  EXPECT_NE(s.message.find("Position"), std::string::npos) << s.message;
+  EXPECT_EQ(r.pose.pan, 0.5);  // untouched on failure
+
+  drop->store(2);
+  s = cam.read(r, in(2s));
+  EXPECT_EQ(s.code, StatusCode::kBadResponse) << s.message;
+  EXPECT_NE(s.message.find("Zoom"), std::string::npos) << s.message;
+  EXPECT_EQ(r.pose.zoom, 0.5);
+  std::lock_guard lock(rig.log_mu);
+  ASSERT_FALSE(rig.logs.empty());
+  EXPECT_NE(rig.logs.back().find("GetStatus"), std::string::npos) << rig.logs.back();
 }
 
 TEST(OnvifCamera, SnapshotThatIsNotAJpeg) {

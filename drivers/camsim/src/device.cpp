@@ -62,13 +62,6 @@ const std::string* HttpRequest::header(std::string_view name) const {
   return nullptr;
 }
 
-SimClock real_time_clock() {
-  const auto start = std::chrono::steady_clock::now();
-  return [start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-}
-
 SimDevice::SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock)
     : scene_(scene),
       cam_(scene.cameras.at(index)),
@@ -231,8 +224,9 @@ HttpResponse SimDevice::operation(std::string_view ns, std::string_view op,
       std::lock_guard lock(mutex_);
       const double t = now_();
       const bool stuck = faults_.stuck_moving;
-      return ok(r::ptz_status(cam_, motion_.position(t), stuck || motion_.pan_tilt_moving(t),
-                              stuck || motion_.zoom_moving(t), now));
+      return ok(r::ptz_status(
+          cam_, faults_.no_position ? std::nullopt : std::optional(motion_.position(t)),
+          stuck || motion_.pan_tilt_moving(t), stuck || motion_.zoom_moving(t), now));
     }
     if (op == "AbsoluteMove") return absolute_move(req);
     if (op == "Stop") {

@@ -30,6 +30,12 @@ struct CameraReport {
   double target_half_angle = 0.0;
   double cell_mass = 0.0;
   std::int64_t io_errors = 0;  // the camera's failed calls so far
+  // The settle rule's state (camera_link.hpp): MoveStatus proved stuck (rest judged by position
+  // alone), or still moving at the last settle deadline (its moves are not waited for).
+  bool move_status_stuck = false;
+  bool unsettled = false;
+  // Where its calibration asks for more than the camera advertises (targets are kept inside).
+  std::vector<std::string> range_mismatches;
 };
 
 struct IterationReport {
