@@ -324,7 +324,8 @@ TEST_F(CamsimServer, InjectedSoapFaultStuckMovingHttpErrorAndClearing) {
   // Other cameras were never affected, and bad fault JSON names the field.
   const auto bad = control(1, "POST", R"({"latency_ms": "slow"})");
   EXPECT_EQ(bad->status, 400);
-  EXPECT_NE(bad->body.find("latency_ms: must be an integer"), std::string::npos);
+  EXPECT_NE(bad->body.find("latency_ms: expected an integer in [0, 120000]"), std::string::npos)
+      << bad->body;
 }
 
 TEST_F(CamsimServer, SilentAndLatencyFaultsMissTheClientsDeadline) {

@@ -14,6 +14,7 @@
 #include "ptzcov/camsim/ptzcovd_config.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
 #include "ptzcov/test/process.hpp"
 
@@ -96,7 +97,7 @@ TEST(ControlLoopFake, ConvergesOnTheDemoRoomAsTheOfflineLawPredicts) {
     c.direction = reports.front().cameras[i].direction;
     c.half_angle = reports.front().cameras[i].half_angle;
     c.params = loop.config().cameras[i].params;
-    c.limits = daemon::limits_of(cal);
+    c.limits = drivers::limits_of(cal);
     cams.push_back(c);
   }
   coverage::Engine engine;

@@ -66,10 +66,12 @@ TEST(FakeOptions, OverridesAreKept) {
 }
 
 TEST(FakeOptions, ErrorsNameTheField) {
-  EXPECT_EQ(error_of(json::array()), "cameras[2].fake: must be an object");
-  EXPECT_EQ(error_of({{"speeds", 1}}), "cameras[2].fake.speeds: unknown field");
+  EXPECT_EQ(error_of(json::array()), "cameras[2].fake: expected an object, got array");
+  EXPECT_EQ(error_of({{"speeds", 1}}).rfind("cameras[2].fake.speeds: unknown field", 0), 0u);
   EXPECT_EQ(error_of({{"speed", {{"pan", 0}}}}), "cameras[2].fake.speed.pan: must be > 0");
-  EXPECT_EQ(error_of({{"speed", {{"roll", 1}}}}), "cameras[2].fake.speed.roll: unknown field");
+  EXPECT_EQ(
+      error_of({{"speed", {{"roll", 1}}}}).rfind("cameras[2].fake.speed.roll: unknown field", 0),
+      0u);
   EXPECT_NE(error_of({{"initial", {{"zoom", "wide"}}}}).find("cameras[2].fake.initial.zoom"),
             std::string::npos);
   EXPECT_EQ(error_of({{"initial", {{"pan", 1.5}}}}),

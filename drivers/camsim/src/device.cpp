@@ -7,6 +7,7 @@
 #include "onvif_responses.hpp"
 #include "ptzcov/camsim/render.hpp"
 #include "ptzcov/camsim/soap_fault.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/namespaces.hpp"
 #include "ptzcov/soap/wsse.hpp"
@@ -343,10 +344,8 @@ Delivery SimDevice::control(const HttpRequest& request) {
     faults_ = {};
     d.response = plain(200, "application/json", "{}\n");
   } else if (path == "/camsim/fault" && request.method == "POST") {
-    const auto j = nlohmann::json::parse(request.body, nullptr, false);
     try {
-      if (j.is_discarded()) throw FaultsError("(body): not valid JSON");
-      faults_ = parse_faults(j);
+      faults_ = parse_faults(fields::parse(request.body, "(body)"));
       d.response = plain(200, "application/json", to_json(faults_).dump() + "\n");
     } catch (const FaultsError& e) {
       d.response =

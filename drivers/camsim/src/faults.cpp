@@ -1,72 +1,39 @@
 // Parses the fault-injection JSON strictly, so a typo in a test fails loudly.
 #include "ptzcov/camsim/faults.hpp"
 
+#include "ptzcov/fields/reader.hpp"
+
 namespace ptzcov::camsim {
 
-namespace {
+namespace f = fields;
 
-[[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw FaultsError(where + ": " + why);
-}
-
-bool boolean(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_boolean()) fail(where, "must be true or false");
-  return v.get<bool>();
-}
-
-int integer(const nlohmann::json& v, const std::string& where, int lo, int hi) {
-  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
-    fail(where, "must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-  }
-  return static_cast<int>(v.get<long long>());
-}
-
-std::string string(const nlohmann::json& v, const std::string& where) {
-  if (!v.is_string()) fail(where, "must be a string");
-  return v.get<std::string>();
-}
-
-}  // namespace
-
-Faults parse_faults(const nlohmann::json& j) {
-  if (!j.is_object()) fail("(body)", "must be a JSON object");
-  Faults f;
-  for (const auto& [key, v] : j.items()) {
-    if (key == "silent") {
-      f.silent = boolean(v, key);
-    } else if (key == "latency_ms") {
-      f.latency_ms = integer(v, key, 0, 120000);
-    } else if (key == "stuck_moving") {
-      f.stuck_moving = boolean(v, key);
-    } else if (key == "no_position") {
-      f.no_position = boolean(v, key);
-    } else if (key == "http_status") {
-      f.http_status = integer(v, key, 400, 599);
-    } else if (key == "soap_fault") {
-      if (!v.is_object()) fail(key, "must be an object");
-      f.has_soap_fault = true;
-      auto& s = f.soap_fault;
-      for (const auto& [k, x] : v.items()) {
-        const std::string w = "soap_fault." + k;
-        if (k == "code") {
-          s.code = string(x, w);
-          if (s.code != "Sender" && s.code != "Receiver") fail(w, "must be Sender or Receiver");
-        } else if (k == "subcode") {
-          s.subcode = string(x, w);
-        } else if (k == "reason") {
-          s.reason = string(x, w);
-        } else if (k == "operations") {
-          if (!x.is_array()) fail(w, "must be an array of operation names");
-          for (const auto& op : x) s.operations.insert(string(op, w));
-        } else {
-          fail(w, "unknown field");
-        }
-      }
-    } else {
-      fail(key, "unknown field");
+Faults parse_faults(const nlohmann::json& doc) {
+  f::Object j(doc, "");
+  Faults faults;
+  j.read_boolean("silent", faults.silent);
+  j.read_integer("latency_ms", faults.latency_ms, 0, 120000);
+  j.read_boolean("stuck_moving", faults.stuck_moving);
+  j.read_boolean("no_position", faults.no_position);
+  j.read_integer("http_status", faults.http_status, 400, 599);
+  if (j.has("soap_fault")) {
+    f::Object soap = j.object("soap_fault");
+    faults.has_soap_fault = true;
+    auto& s = faults.soap_fault;
+    soap.read_string("code", s.code);
+    if (s.code != "Sender" && s.code != "Receiver")
+      throw FaultsError(soap.path_of("code"), "must be Sender or Receiver");
+    soap.read_string("subcode", s.subcode);
+    soap.read_string("reason", s.reason);
+    if (const nlohmann::json* ops = soap.find("operations")) {
+      const std::string w = soap.path_of("operations");
+      f::array(*ops, w);
+      for (std::size_t k = 0; k < ops->size(); ++k)
+        s.operations.insert(f::string((*ops)[k], f::index(w, k)));
     }
+    soap.finish();
   }
-  return f;
+  j.finish();
+  return faults;
 }
 
 nlohmann::json to_json(const Faults& f) {

@@ -6,58 +6,43 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ptzcov/drivers/calibration_json.hpp"
+#include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::fake {
 namespace {
 
-using drivers::CalibrationJsonError;
+namespace f = fields;
 using nlohmann::json;
 
 constexpr double kDefaultTurnRate = 90.0 * std::numbers::pi / 180.0;  // radians per second
 
 [[noreturn]] void fail(const std::string& where, const std::string& why) {
-  throw CalibrationJsonError(where + ": " + why);
+  throw f::FieldError(where, why);
 }
 
-void reject_unknown(const json& obj, const std::string& where,
-                    std::initializer_list<const char*> known) {
-  if (!obj.is_object()) fail(where, "must be an object");
-  for (const auto& [key, value] : obj.items()) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) fail(where + "." + key, "unknown field");
-  }
-}
-
-Options::Axes axes(const json& obj, const std::string& where, bool positive) {
-  reject_unknown(obj, where, {"pan", "tilt", "zoom"});
+Options::Axes axes(f::Object j, bool positive) {
   Options::Axes a;
   for (auto [key, out] :
        {std::pair{"pan", &a.pan}, std::pair{"tilt", &a.tilt}, std::pair{"zoom", &a.zoom}}) {
-    if (!obj.contains(key)) continue;
-    const double x = drivers::json_number(obj, key, where);
-    if (positive && !(x > 0.0)) fail(where + "." + key, "must be > 0");
-    *out = x;
+    if (const json* v = j.find(key))
+      *out = positive ? f::positive(*v, j.path_of(key)) : f::number(*v, j.path_of(key));
   }
+  j.finish();
   return a;
 }
 
-Options::Ranges ranges(const json& obj, const std::string& where) {
-  reject_unknown(obj, where, {"pan", "tilt", "zoom"});
+Options::Ranges ranges(f::Object j) {
   Options::Ranges r;
   for (auto [key, out] :
        {std::pair{"pan", &r.pan}, std::pair{"tilt", &r.tilt}, std::pair{"zoom", &r.zoom}}) {
-    if (!obj.contains(key)) continue;
-    const json& v = obj[key];
-    const std::string w = where + "." + key;
-    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
-        !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()) ||
-        v[0].get<double>() > v[1].get<double>()) {
-      fail(w, "must be [min, max] of finite numbers with min <= max ([x, x]: no such axis)");
-    }
-    *out = std::array{v[0].get<double>(), v[1].get<double>()};
+    const json* v = j.find(key);
+    if (!v) continue;
+    const Eigen::VectorXd range = f::vector(*v, j.path_of(key), 2);
+    if (range[0] > range[1])
+      fail(j.path_of(key), "must be [min, max] with min <= max ([x, x]: no such axis)");
+    *out = std::array{range[0], range[1]};
   }
+  j.finish();
   return r;
 }
 
@@ -68,11 +53,12 @@ drivers::Range range_or(const std::optional<std::array<double, 2>>& given, doubl
 }  // namespace
 
 Options options_from_json(const json& value, const std::string& where) {
-  reject_unknown(value, where, {"speed", "initial", "ranges"});
+  f::Object j(value, where);
   Options o;
-  if (value.contains("speed")) o.speed = axes(value["speed"], where + ".speed", true);
-  if (value.contains("initial")) o.initial = axes(value["initial"], where + ".initial", false);
-  if (value.contains("ranges")) o.ranges = ranges(value["ranges"], where + ".ranges");
+  if (j.has("speed")) o.speed = axes(j.object("speed"), true);
+  if (j.has("initial")) o.initial = axes(j.object("initial"), false);
+  if (j.has("ranges")) o.ranges = ranges(j.object("ranges"));
+  j.finish();
   return o;
 }
 

@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptzcov/fields/field_error.hpp"
+
 namespace ptzcov::camsim {
 
 struct InjectedSoapFault {
@@ -41,11 +43,9 @@ struct Faults {
   }
 };
 
-struct FaultsError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using FaultsError = fields::FieldError;
 
-Faults parse_faults(const nlohmann::json& j);  // throws FaultsError("field: reason")
+Faults parse_faults(const nlohmann::json& j);  // throws FaultsError naming the field
 nlohmann::json to_json(const Faults& f);
 
 }  // namespace ptzcov::camsim

@@ -39,7 +39,7 @@ struct Options {
   bool operator==(const Options&) const = default;
 };
 
-// Both throw drivers::CalibrationJsonError, "<where>.<field>: <reason>".
+// Both throw fields::FieldError naming "<where>.<field>" and the reason.
 Options options_from_json(const nlohmann::json& value, const std::string& where);
 // The device for camera `id` with this calibration; checks what needs both (the initial pose
 // against the ranges).
