@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "log_capture.hpp"
+#include "offline_law.hpp"
 #include "ptzcov/camsim/ptzcovd_config.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
@@ -88,27 +89,7 @@ TEST(ControlLoopFake, ConvergesOnTheDemoRoomAsTheOfflineLawPredicts) {
   }
   EXPECT_GT(reports.back().H, reports.front().H * 1.05);
 
-  // Offline: the same law from the same first poses, with the same limits.
-  std::vector<coverage::Camera> cams;
-  for (std::size_t i = 0; i < loop.config().cameras.size(); ++i) {
-    const auto& cal = loop.config().cameras[i].calibration;
-    coverage::Camera c;
-    c.position = cal.position;
-    c.direction = reports.front().cameras[i].direction;
-    c.half_angle = reports.front().cameras[i].half_angle;
-    c.params = loop.config().cameras[i].params;
-    c.limits = drivers::limits_of(cal);
-    cams.push_back(c);
-  }
-  coverage::Engine engine;
-  const auto offline = coverage::simulate(engine, loop.site(), loop.config().model, cams,
-                                          {.iterations = static_cast<int>(reports.size()) - 1});
-  EXPECT_NEAR(offline.back().H, reports.back().H, 1e-6 * reports.back().H);
-  for (std::size_t i = 0; i < cams.size(); ++i) {
-    const double angle = std::acos(std::min(
-        1.0, offline.back().cameras[i].direction.dot(reports.back().cameras[i].direction)));
-    EXPECT_LT(angle * 180 / std::numbers::pi, 0.05) << loop.config().cameras[i].id;
-  }
+  test::expect_offline_law_agrees(loop, reports);
 }
 
 // cam2's MoveStatus says MOVING forever. Its first settle waits settle_timeout_s and reports it;

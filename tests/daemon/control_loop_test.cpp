@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "offline_law.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
 #include "ptzcov/drivers/camera_model.hpp"
@@ -50,27 +51,8 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
   }
   EXPECT_GT(reports.back().H, reports.front().H * 1.05);
 
-  // Offline: the same law from the first measured poses, with the same limits.
-  std::vector<coverage::Camera> cams;
-  for (std::size_t i = 0; i < loop.config().cameras.size(); ++i) {
-    const auto& cal = loop.config().cameras[i].calibration;
-    coverage::Camera c;
-    c.position = cal.position;
-    c.direction = reports.front().cameras[i].direction;
-    c.half_angle = reports.front().cameras[i].half_angle;
-    c.params = loop.config().cameras[i].params;
-    c.limits = drivers::limits_of(cal);
-    cams.push_back(c);
-  }
-  coverage::Engine engine;
-  const auto offline = coverage::simulate(engine, loop.site(), loop.config().model, cams,
-                                          {.iterations = static_cast<int>(reports.size()) - 1});
-  EXPECT_NEAR(offline.back().H, reports.back().H, 1e-6 * reports.back().H);
-  for (std::size_t i = 0; i < cams.size(); ++i) {
-    const double angle = std::acos(std::min(
-        1.0, offline.back().cameras[i].direction.dot(reports.back().cameras[i].direction)));
-    EXPECT_LT(angle * 180 / M_PI, 0.05) << loop.config().cameras[i].id;
-  }
+  test::expect_offline_law_agrees(loop, reports);
+  const std::size_t n = loop.config().cameras.size();
 
   // `ptzcov simulate --scene` on the same room file models the same cameras: its trajectory is
   // the live network's, iteration by iteration, up to the rest.
@@ -82,7 +64,7 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
   for (std::size_t k = 0; k < reports.size(); ++k) {
     const nlohmann::json& point = predicted[k];  // report k is measured at the k-th pose
     EXPECT_NEAR(point["H"].get<double>(), reports[k].H, 1e-6 * reports[k].H) << "iteration " << k;
-    for (std::size_t i = 0; i < cams.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const auto& live = reports[k].cameras[i];
       const nlohmann::json& cam = point["cameras"][i];
       ASSERT_EQ(cam["id"], live.id);
@@ -99,7 +81,7 @@ TEST(ControlLoop, ConvergesToWhatTheOfflineLawPredicts) {
   const double h_rest = reports.back().H, h_run_on = predicted.back()["H"].get<double>();
   EXPECT_GE(h_run_on, h_rest * (1 - 1e-9));
   EXPECT_LT(h_run_on, h_rest * 1.01);
-  for (std::size_t i = 0; i < cams.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     EXPECT_NEAR(predicted.back()["cameras"][i]["half_angle_deg"].get<double>(),
                 reports.back().cameras[i].half_angle * 180 / M_PI, 0.05)
         << reports.back().cameras[i].id;
