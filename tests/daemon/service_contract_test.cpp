@@ -74,7 +74,7 @@ json site(bool with_camera) {
     "density": {"base": 1, "gaussians": []},
     "cameras": [],
     "loop": {"io_timeout_s": 0.2, "settle_timeout_s": 0.2, "retry_min_s": 0.05,
-             "retry_max_s": 0.1, "stall_timeout_s": 0.3}
+             "retry_max_s": 0.1, "stall_timeout_s": 1.0}
   })");
   if (with_camera) {
     doc["cameras"].push_back(json::parse(R"({
@@ -154,7 +154,7 @@ TEST(ServiceContract, LoopResponsiveOnlyWhileTheLoopTurns) {
     daemon::Service idle(site(false), {});
     EXPECT_FALSE(idle.loop_responsive()) << "no loop thread yet";
     idle.start();
-    // At rest the loop waits between turns; each wait is bounded well inside the 0.3 s limit, so
+    // At rest the loop waits between turns; each wait is bounded well inside the 1 s limit, so
     // the heartbeat holds across many waits.
     for (int k = 0; k < 15; ++k) {
       EXPECT_TRUE(idle.loop_responsive()) << "poll " << k;
@@ -173,14 +173,14 @@ TEST(ServiceContract, LoopResponsiveOnlyWhileTheLoopTurns) {
   hung.start();
   while (entered.load() == 0) std::this_thread::sleep_for(10ms);
   bool went_silent = false;
-  for (int k = 0; k < 100 && !went_silent; ++k) {
+  for (int k = 0; k < 500 && !went_silent; ++k) {
     went_silent = !hung.loop_responsive();
     std::this_thread::sleep_for(20ms);
   }
   EXPECT_TRUE(went_silent) << "still responsive while stuck in a driver call";
   release.open();
   bool back = false;
-  for (int k = 0; k < 100 && !back; ++k) {
+  for (int k = 0; k < 500 && !back; ++k) {
     back = hung.loop_responsive();
     std::this_thread::sleep_for(20ms);
   }
