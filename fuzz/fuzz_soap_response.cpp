@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   drivers::PtzRanges ranges;
   (void)onvif::parse_configuration_options(r, cfg, ranges, error);
   drivers::PtzReading reading;
-  (void)onvif::parse_ptz_status(r, reading, error);
+  (void)onvif::parse_ptz_status(r, ranges, reading, error);
   std::string uri;
   (void)onvif::parse_snapshot_uri(r, uri, error);
   if (const auto token = soap::extract_username_token(m.envelope, error)) {
