@@ -116,6 +116,7 @@ int run_camsim(Args args) {
     return 0;
   }
   try {
+    camsim::Server::block_stop_signals();
     camsim::Server server(scene, {bind, port_base, served, 2, {}});
     server.start();
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {

@@ -2,6 +2,9 @@
 // deadlines and size limits; every request goes to its camera's SimDevice.
 #include "ptzcov/camsim/server.hpp"
 
+#include <pthread.h>
+
+#include <csignal>
 #include <cstdio>
 #include <future>
 #include <thread>
@@ -216,11 +219,22 @@ void Server::stop() {
   impl_->threads.clear();
 }
 
+void Server::block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
 void Server::wait_for_signal() {
-  asio::io_context sig_ioc;
-  asio::signal_set signals(sig_ioc, SIGINT, SIGTERM);
-  signals.async_wait([](beast::error_code, int) {});
-  sig_ioc.run();
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  int signal = 0;
+  while (sigwait(&set, &signal) != 0) {
+  }
 }
 
 SimDevice* Server::device(std::size_t index) {

@@ -35,7 +35,11 @@ class Server {
 
   void start();  // runs the I/O threads
   void stop();   // closes listeners and sessions, joins the threads
-  // Blocks until SIGINT or SIGTERM.
+  // Blocks SIGINT and SIGTERM in the calling thread and the threads it starts after, so that a
+  // stop signal arriving before wait_for_signal() stays pending instead of killing the process
+  // (camsim prints "ready" before it waits). Call it before start().
+  static void block_stop_signals();
+  // Waits until SIGINT or SIGTERM (which block_stop_signals() must have blocked) arrives.
   void wait_for_signal();
 
   // nullptr when that camera is not served (--only).
