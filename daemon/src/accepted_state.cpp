@@ -1,6 +1,7 @@
 #include "ptzcov/daemon/accepted_state.hpp"
 
 #include <cstdio>
+#include <functional>
 
 #include "ptzcov/daemon/config.hpp"
 
@@ -57,50 +58,39 @@ AcceptedState restore_accepted(const StateStore& store, const json& file_doc,
     report.notes.emplace_back(level, "state: " + std::move(text));
   };
 
-  const auto config_state = store.load(kConfigDocument);
-  if (!config_state.problem.empty()) note(LogLevel::kWarning, config_state.problem);
-  if (config_state.doc) {
-    const json& d = *config_state.doc;
-    if (!derives_from(d, a.config_source)) {
-      note(LogLevel::kWarning,
-           "the config file changed since the API's changes were saved; the file wins");
-    } else {
-      try {
+  // One saved document: used when it derives from the same file content and is usable.
+  const auto restore = [&](const char* name, const std::string& source, const std::string& what,
+                           const std::function<std::string(const json&)>& apply) {
+    const auto saved = store.load(name);
+    if (!saved.problem.empty()) note(LogLevel::kWarning, saved.problem);
+    if (!saved.doc) return false;
+    if (!derives_from(*saved.doc, source)) {
+      note(LogLevel::kWarning, "the config file changed (its " + what +
+                                   ") since the API's changes were saved; the file wins");
+      return false;
+    }
+    try {
+      note(LogLevel::kInfo, what + " restored (" + apply(*saved.doc) + ")");
+      return true;
+    } catch (const std::exception& e) {
+      note(LogLevel::kError, "the saved " + what + " is unusable, using the file's: " + e.what());
+      return false;
+    }
+  };
+  report.config_restored =
+      restore(kConfigDocument, a.config_source, "configuration", [&](const json& d) {
         a.config = ConfigBook(d.at("config"), max_cells);
         a.config_revision = revision_of(d);
-        report.config_restored = true;
-        note(LogLevel::kInfo,
-             "configuration restored (revision " + std::to_string(a.config_revision) + ")");
-      } catch (const std::exception& e) {
-        note(LogLevel::kError,
-             std::string("the saved configuration is unusable, using the file: ") + e.what());
-      }
-    }
-  }
-
-  const auto density_state = store.load(kDensityDocument);
-  if (!density_state.problem.empty()) note(LogLevel::kWarning, density_state.problem);
-  if (density_state.doc) {
-    const json& d = *density_state.doc;
-    if (!derives_from(d, a.density_source)) {
-      note(LogLevel::kWarning,
-           "the density in the config file changed since the API's changes were saved; the "
-           "file wins");
-    } else {
-      try {
+        return "revision " + std::to_string(a.config_revision);
+      });
+  report.density_restored =
+      restore(kDensityDocument, a.density_source, "density", [&](const json& d) {
         a.density = DensityBook::from_json(d.at("density"));
         a.density_revision = revision_of(d);
-        report.density_restored = true;
-        note(LogLevel::kInfo, "density restored (revision " + std::to_string(a.density_revision) +
-                                  ", " + std::to_string(a.density.gaussians().size()) +
-                                  " Gaussians, " + std::to_string(a.density.events().size()) +
-                                  " events)");
-      } catch (const std::exception& e) {
-        note(LogLevel::kError,
-             std::string("the saved density is unusable, using the file's: ") + e.what());
-      }
-    }
-  }
+        return "revision " + std::to_string(a.density_revision) + ", " +
+               std::to_string(a.density.gaussians().size()) + " Gaussians, " +
+               std::to_string(a.density.events().size()) + " events";
+      });
   a.density.expire(now_ms);
   return a;
 }
