@@ -31,15 +31,19 @@ using daemon::log_error;
 using daemon::log_info;
 using daemon::log_warning;
 
-// Signal handlers only set these; the main thread acts on them.
-volatile std::sig_atomic_t stop_requested = 0;
-volatile std::sig_atomic_t reload_requested = 0;
+// Signal handlers only set these; the main thread acts on them. A process-directed signal runs
+// its handler on whichever thread the kernel picks (a loop worker, an API thread), so a
+// volatile sig_atomic_t read by the main thread would be a data race; a lock-free atomic is
+// both async-signal-safe and a proper cross-thread flag.
+static_assert(std::atomic<bool>::is_always_lock_free);
+std::atomic<bool> stop_requested{false};
+std::atomic<bool> reload_requested{false};
 
 extern "C" void on_stop(int) {
-  stop_requested = 1;
+  stop_requested.store(true);
 }
 extern "C" void on_reload(int) {
-  reload_requested = 1;
+  reload_requested.store(true);
 }
 
 void install_signal_handlers() {
@@ -170,8 +174,7 @@ int run(const daemon_cli::DaemonOptions& o) {
   while (!stop_requested) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const auto now = std::chrono::steady_clock::now();
-    if (reload_requested) {
-      reload_requested = 0;
+    if (reload_requested.exchange(false)) {
       daemon_cli::notify_reloading();
       try {
         service->reload();
