@@ -51,185 +51,129 @@ class Problems {
 
 using scenario::ScenarioError;
 
-void reject_unknown(const json& obj, const std::string& path,
-                    std::initializer_list<std::string_view> known) {
-  for (const auto& [key, value] : obj.items()) {
-    bool ok = false;
-    for (const auto k : known) ok = ok || key == k;
-    if (!ok) throw ScenarioError(path + "." + key, "unknown field");
-  }
-}
-
-const json& object_at(const json& doc, const std::string& key, const std::string& path) {
-  const auto it = doc.find(key);
-  if (it == doc.end()) throw ScenarioError(path, "missing");
-  if (!it->is_object()) throw ScenarioError(path, "expected an object");
-  return *it;
-}
-
-std::string string_field(const json& obj, const std::string& key, const std::string& path,
-                         bool required) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) {
-    if (required) throw ScenarioError(path + "." + key, "missing");
-    return {};
-  }
-  if (!it->is_string()) throw ScenarioError(path + "." + key, "expected a string");
-  return it->get<std::string>();
-}
-
-// An optional positive number: unchanged when absent.
-void positive_field(const json& obj, const std::string& key, const std::string& path, double& out) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return;
-  if (!it->is_number() || !std::isfinite(it->get<double>()) || !(it->get<double>() > 0.0)) {
-    throw ScenarioError(path + "." + key, "expected a finite number > 0");
-  }
-  out = it->get<double>();
-}
-
-template <class Int>
-void integer_field(const json& obj, const std::string& key, const std::string& path, Int& out,
-                   std::int64_t lo, std::int64_t hi) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return;
-  if (!it->is_number_integer() || it->get<std::int64_t>() < lo || it->get<std::int64_t>() > hi) {
-    throw ScenarioError(path + "." + key, "expected an integer in [" + std::to_string(lo) + ", " +
-                                              std::to_string(hi) + "]");
-  }
-  out = static_cast<Int>(it->get<std::int64_t>());
-}
-
-LoopConfig parse_loop(const json& j) {
-  const std::string p = "loop";
-  if (!j.is_object()) throw ScenarioError(p, "expected an object");
-  reject_unknown(j, p,
-                 {"io_timeout_s", "settle_timeout_s", "settle_poll_s", "tolerance_deg",
-                  "rest_poll_s", "retry_min_s", "retry_max_s", "stall_timeout_s"});
+LoopConfig parse_loop(fields::Object j) {
   LoopConfig l;
-  positive_field(j, "io_timeout_s", p, l.io_timeout_s);
-  positive_field(j, "settle_timeout_s", p, l.settle_timeout_s);
-  positive_field(j, "settle_poll_s", p, l.settle_poll_s);
-  positive_field(j, "tolerance_deg", p, l.tolerance_deg);
-  positive_field(j, "rest_poll_s", p, l.rest_poll_s);
-  positive_field(j, "retry_min_s", p, l.retry_min_s);
-  positive_field(j, "retry_max_s", p, l.retry_max_s);
-  positive_field(j, "stall_timeout_s", p, l.stall_timeout_s);
+  j.read_positive("io_timeout_s", l.io_timeout_s);
+  j.read_positive("settle_timeout_s", l.settle_timeout_s);
+  j.read_positive("settle_poll_s", l.settle_poll_s);
+  j.read_positive("tolerance_deg", l.tolerance_deg);
+  j.read_positive("rest_poll_s", l.rest_poll_s);
+  j.read_positive("retry_min_s", l.retry_min_s);
+  j.read_positive("retry_max_s", l.retry_max_s);
+  j.read_positive("stall_timeout_s", l.stall_timeout_s);
+  j.finish();
   if (l.retry_max_s < l.retry_min_s)
-    throw ScenarioError("loop.retry_max_s", "must be >= retry_min_s");
+    throw ScenarioError(j.path_of("retry_max_s"), "must be >= retry_min_s");
   return l;
 }
 
-void parse_listen(const std::string& listen, ApiConfig& api) {
+void parse_listen(const std::string& listen, const std::string& path, ApiConfig& api) {
   const auto colon = listen.rfind(':');
-  if (colon == std::string::npos || colon == 0)
-    throw ScenarioError("api.listen", "expected HOST:PORT");
+  if (colon == std::string::npos || colon == 0) throw ScenarioError(path, "expected HOST:PORT");
   int port = 0;
   const char* begin = listen.data() + colon + 1;
   const auto [end, ec] = std::from_chars(begin, listen.data() + listen.size(), port);
   if (ec != std::errc() || end != listen.data() + listen.size() || port < 1 || port > 65535) {
-    throw ScenarioError("api.listen", "port must be an integer in 1..65535");
+    throw ScenarioError(path, "port must be an integer in 1..65535");
   }
   api.host = listen.substr(0, colon);
   api.port = port;
 }
 
 // The section's shape and types; the bounds are ApiConfig's own (ApiConfig::problems()).
-ApiConfig parse_api(const json& j, Problems& problems) {
-  const std::string p = "api";
-  if (!j.is_object()) throw ScenarioError(p, "expected an object");
-  reject_unknown(j, p,
-                 {"listen", "max_body_bytes", "max_header_bytes", "max_connections",
-                  "idle_timeout_s", "tls", "web_root"});
+ApiConfig parse_api(fields::Object j, Problems& problems) {
   constexpr std::int64_t kAnyInt = std::numeric_limits<std::int32_t>::max();
   ApiConfig a;
-  if (j.contains("listen")) parse_listen(string_field(j, "listen", p, true), a);
-  integer_field(j, "max_body_bytes", p, a.max_body_bytes, -kAnyInt, kAnyInt);
-  integer_field(j, "max_header_bytes", p, a.max_header_bytes, -kAnyInt, kAnyInt);
-  integer_field(j, "max_connections", p, a.max_connections, -kAnyInt, kAnyInt);
-  positive_field(j, "idle_timeout_s", p, a.idle_timeout_s);
-  a.web_root = string_field(j, "web_root", p, false);
-  if (const auto it = j.find("tls"); it != j.end()) {
-    if (!it->is_object()) throw ScenarioError("api.tls", "expected an object");
-    reject_unknown(*it, "api.tls", {"certificate", "key"});
-    a.tls_certificate = string_field(*it, "certificate", "api.tls", true);
-    a.tls_key = string_field(*it, "key", "api.tls", true);
+  if (const auto* listen = j.find("listen"))
+    parse_listen(fields::string(*listen, j.path_of("listen")), j.path_of("listen"), a);
+  j.read_integer("max_body_bytes", a.max_body_bytes, -kAnyInt, kAnyInt);
+  j.read_integer("max_header_bytes", a.max_header_bytes, -kAnyInt, kAnyInt);
+  j.read_integer("max_connections", a.max_connections, -kAnyInt, kAnyInt);
+  j.read_positive("idle_timeout_s", a.idle_timeout_s);
+  j.read_string("web_root", a.web_root);
+  if (j.has("tls")) {
+    fields::Object tls = j.object("tls");
+    a.tls_certificate = tls.string("certificate");
+    a.tls_key = tls.string("key");
+    tls.finish();
   }
+  j.finish();
   for (auto& problem : a.problems())
     problems.add(std::move(problem.field), std::move(problem.reason));
   return a;
 }
 
-CameraConfig parse_camera(const json& j, const std::string& p,
-                          const coverage::SensingParams& defaults, Problems& problems) {
+void check_camera_id(const std::string& id, const std::string& path) {
+  if (id.empty() || id.size() > 64 ||
+      id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+          std::string::npos) {
+    throw ScenarioError(path, "must be 1-64 characters of [A-Za-z0-9_.-]");
+  }
+}
+
+void check_camera_url(const std::string& url, const std::string& path) {
+  // The ONVIF driver has no TLS: an https:// URL would pass here and fail on every connect.
+  if (url.rfind("https://", 0) == 0) {
+    throw ScenarioError(path,
+                        "https:// is not supported: the ONVIF driver has no TLS to cameras; use "
+                        "the camera's http:// address on the camera network");
+  }
+  if (url.rfind("http://", 0) != 0) throw ScenarioError(path, "must be an http:// URL");
+}
+
+// Each check reads one member first, so that a member whose value is refused is still known to
+// finish() and is not reported a second time as unknown.
+CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defaults,
+                          Problems& problems) {
   CameraConfig cam;
   bool calibrated = false;
   cam.params = defaults;
-  if (!j.is_object()) throw ScenarioError(p, "expected an object");
   problems.check([&] {
-    reject_unknown(j, p,
-                   {"id", "position", "driver", "url", "user", "password", "profile", "calibration",
-                    "fake", "R", "kappa", "sigma", "lambda"});
+    cam.id = j.string("id");
+    check_camera_id(cam.id, j.path_of("id"));
   });
   problems.check([&] {
-    cam.id = string_field(j, "id", p, true);
-    if (cam.id.empty() || cam.id.size() > 64 ||
-        cam.id.find_first_not_of(
-            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
-            std::string::npos) {
-      throw ScenarioError(p + ".id", "must be 1-64 characters of [A-Za-z0-9_.-]");
-    }
-  });
-  problems.check([&] {
-    cam.driver = j.contains("driver") ? string_field(j, "driver", p, true) : "onvif";
+    j.read_string("driver", cam.driver);
     if (cam.driver != "onvif" && cam.driver != "fake") {
-      throw ScenarioError(p + ".driver",
+      throw ScenarioError(j.path_of("driver"),
                           "unknown driver \"" + cam.driver + "\" (known: onvif, fake)");
     }
   });
   problems.check([&] {
     const bool in_process = cam.driver == "fake";  // no address, no credentials
-    cam.url = string_field(j, "url", p, !in_process);
-    if (in_process && cam.url.empty()) return;
-    // The ONVIF driver has no TLS: an https:// URL would pass here and fail on every connect.
-    if (cam.url.rfind("https://", 0) == 0) {
-      throw ScenarioError(p + ".url",
-                          "https:// is not supported: the ONVIF driver has no TLS to cameras; use "
-                          "the camera's http:// address on the camera network");
+    if (in_process) {
+      j.read_string("url", cam.url);
+      if (cam.url.empty()) return;
+    } else {
+      cam.url = j.string("url");
     }
-    if (cam.url.rfind("http://", 0) != 0) throw ScenarioError(p + ".url", "must be an http:// URL");
+    check_camera_url(cam.url, j.path_of("url"));
   });
-  problems.check([&] { cam.user = string_field(j, "user", p, false); });
-  problems.check([&] { cam.password = string_field(j, "password", p, false); });
-  problems.check([&] { cam.profile = string_field(j, "profile", p, false); });
+  problems.check([&] { j.read_string("user", cam.user); });
+  problems.check([&] { j.read_string("password", cam.password); });
+  problems.check([&] { j.read_string("profile", cam.profile); });
+  problems.check([&] { j.read_positive("R", cam.params.R); });
+  problems.check([&] { j.read_positive("kappa", cam.params.kappa); });
+  problems.check([&] { j.read_positive("sigma", cam.params.sigma); });
+  problems.check([&] { j.read_non_negative("lambda", cam.params.lambda); });
   problems.check([&] {
-    positive_field(j, "R", p, cam.params.R);
-    positive_field(j, "kappa", p, cam.params.kappa);
-    positive_field(j, "sigma", p, cam.params.sigma);
-    if (const auto it = j.find("lambda"); it != j.end()) {
-      if (!it->is_number() || !(it->get<double>() >= 0.0) || !std::isfinite(it->get<double>())) {
-        throw ScenarioError(p + ".lambda", "expected a finite number >= 0");
-      }
-      cam.params.lambda = it->get<double>();
-    }
-  });
-  problems.check([&] {
-    const auto pos = j.find("position");
-    if (pos == j.end()) throw ScenarioError(p + ".position", "missing");
-    const Eigen::Vector3d position = fields::vec3(*pos, p + ".position");
-    const auto cal = j.find("calibration");
-    if (cal == j.end()) throw ScenarioError(p + ".calibration", "missing");
-    cam.calibration = drivers::calibration_from_json(*cal, position, p + ".calibration");
+    const fields::Json* calibration = j.find("calibration");
+    const Eigen::Vector3d position = j.vec3("position");
+    if (!calibration) throw ScenarioError(j.path_of("calibration"), "missing");
+    cam.calibration =
+        drivers::calibration_from_json(*calibration, position, j.path_of("calibration"));
     calibrated = true;
   });
   problems.check([&] {
-    const auto it = j.find("fake");
-    if (it == j.end()) return;
-    if (cam.driver != "fake") throw ScenarioError(p + ".fake", "only for \"driver\": \"fake\"");
-    cam.fake = fake::options_from_json(*it, p + ".fake");
+    const fields::Json* options = j.find("fake");
+    if (!options) return;
+    if (cam.driver != "fake")
+      throw ScenarioError(j.path_of("fake"), "only for \"driver\": \"fake\"");
+    cam.fake = fake::options_from_json(*options, j.path_of("fake"));
     // The rest needs the calibration (its ranges are the default advertised ones).
-    if (calibrated) (void)fake::resolve(cam.fake, cam.calibration, cam.id, p + ".fake");
+    if (calibrated) (void)fake::resolve(cam.fake, cam.calibration, cam.id, j.path_of("fake"));
   });
+  problems.check([&] { j.finish(); });
   return cam;
 }
 
@@ -270,26 +214,22 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
   Problems problems;
   if (!doc.is_object())
     throw ConfigError(std::vector<ConfigProblem>{{"(document)", "expected a JSON object"}});
-  problems.check([&] {
-    reject_unknown(doc, "(document)",
-                   {"environment", "model", "density", "cameras", "loop", "api"});
-  });
+  fields::Object top(doc, "");
   std::optional<coverage::Grid> grid;
   coverage::Model model;
   coverage::SensingParams defaults;
   coverage::Density density;
   problems.check([&] {
-    coverage::Grid parsed = scenario::parse_environment(
-        object_at(doc, "environment", "environment"), "environment", max_cells);
+    coverage::Grid parsed =
+        scenario::parse_environment(top.object("environment").json(), "environment", max_cells);
     if (parsed.dim() != 3)
       throw ScenarioError("environment.min", "ptzcovd needs a 3-D environment");
     grid = std::move(parsed);  // only a 3-D grid is kept: the checks below index three axes
   });
   problems.check(
-      [&] { model = scenario::parse_model(object_at(doc, "model", "model"), "model", defaults); });
-  problems.check([&] {
-    density = scenario::parse_density(object_at(doc, "density", "density"), "density", 3);
-  });
+      [&] { model = scenario::parse_model(top.object("model").json(), "model", defaults); });
+  problems.check(
+      [&] { density = scenario::parse_density(top.object("density").json(), "density", 3); });
   DaemonConfig config{grid.value_or(coverage::Grid(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(),
                                                    Eigen::Vector3i::Ones())),
                       model,
@@ -299,14 +239,12 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
                       {},
                       {}};
   problems.check([&] {
-    const auto it = doc.find("cameras");
-    if (it == doc.end()) throw ScenarioError("cameras", "missing");
-    if (!it->is_array()) throw ScenarioError("cameras", "expected an array");
+    const fields::Json& cameras = fields::array(top.at("cameras"), "cameras");
     std::set<std::string> ids;
-    for (std::size_t i = 0; i < it->size(); ++i) {
-      const std::string p = "cameras[" + std::to_string(i) + "]";
+    for (std::size_t i = 0; i < cameras.size(); ++i) {
+      const std::string p = fields::index("cameras", i);
       problems.check([&] {
-        CameraConfig cam = parse_camera((*it)[i], p, defaults, problems);
+        CameraConfig cam = parse_camera(fields::Object(cameras[i], p), defaults, problems);
         if (!cam.id.empty() && !ids.insert(cam.id).second) {
           throw ScenarioError(p + ".id", "duplicate id \"" + cam.id + "\"");
         }
@@ -322,10 +260,9 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
       });
     }
   });
-  if (const auto it = doc.find("loop"); it != doc.end())
-    problems.check([&] { config.loop = parse_loop(*it); });
-  if (const auto it = doc.find("api"); it != doc.end())
-    problems.check([&] { config.api = parse_api(*it, problems); });
+  if (top.has("loop")) problems.check([&] { config.loop = parse_loop(top.object("loop")); });
+  if (top.has("api")) problems.check([&] { config.api = parse_api(top.object("api"), problems); });
+  problems.check([&] { top.finish(); });
   if (!problems.empty()) throw ConfigError(std::move(problems.list()));
   return config;
 }
@@ -337,10 +274,9 @@ DaemonConfig load_config_file(const std::string& path, std::int64_t max_cells) {
   text << in.rdbuf();
   json doc;
   try {
-    doc = json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::exception& e) {
-    throw ConfigError(
-        std::vector<ConfigProblem>{{path, std::string("malformed JSON: ") + e.what()}});
+    doc = fields::parse(text.str(), path, /*comments=*/true);
+  } catch (const fields::FieldError& e) {
+    throw ConfigError(std::vector<ConfigProblem>{{e.field(), e.reason()}});
   }
   return parse_config(doc, max_cells);
 }

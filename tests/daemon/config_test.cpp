@@ -2,6 +2,7 @@
 // configurations report every problem by field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -86,8 +87,7 @@ TEST(Config, EveryProblemIsListedByField) {
   } catch (const daemon::ConfigError& e) {
     std::vector<std::string> fields;
     for (const auto& p : e.problems()) fields.push_back(p.field);
-    for (const char* want :
-         {"model.R", "cameras[0].url", "loop.io_timeout_s", "(document).extra"}) {
+    for (const char* want : {"model.R", "cameras[0].url", "loop.io_timeout_s", "extra"}) {
       EXPECT_NE(std::find(fields.begin(), fields.end(), want), fields.end())
           << want << " in " << e.what();
     }
@@ -95,6 +95,40 @@ TEST(Config, EveryProblemIsListedByField) {
     EXPECT_NE(std::string(e.what()).find("cameras[1].calibration"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("api."), std::string::npos) << e.what();
     EXPECT_GE(e.problems().size(), 6u) << e.what();
+  }
+}
+
+// A member whose value is refused is reported once, for its value, never also as unknown; a
+// member nobody reads is named with the list of the ones the section knows.
+TEST(Config, RefusedValuesAreNotAlsoUnknownAndUnknownOnesListTheKnown) {
+  json c = valid();
+  c["cameras"][0]["kappa"] = "fifteen";
+  c["cameras"][0]["lambda"] = -1;
+  c["cameras"][0]["zoom"] = 2;
+  c["api"] = {{"max_connections", 1.5}, {"tls", {{"certificate", 7}}}};
+  c["loop"] = {{"retry_min_s", 5}, {"retry_max_s", 2}};
+  c["colour"] = "blue";
+  try {
+    daemon::parse_config(c);
+    FAIL() << "accepted a bad configuration";
+  } catch (const daemon::ConfigError& e) {
+    std::vector<std::string> fields;
+    for (const auto& p : e.problems()) fields.push_back(p.field);
+    const std::vector<std::string> want = {"cameras[0].kappa", "cameras[0].lambda",
+                                           "cameras[0].zoom",  "api.max_connections",
+                                           "loop.retry_max_s", "colour"};
+    for (const auto& f : want)
+      EXPECT_EQ(std::count(fields.begin(), fields.end(), f), 1) << f << " in " << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cameras[0].zoom: unknown field (known: id, driver, url"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("colour: unknown field (known: environment, model, density, cameras"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("cameras[0].kappa: expected a number, got string"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("cameras[0].lambda: must be >= 0"), std::string::npos) << what;
   }
 }
 
