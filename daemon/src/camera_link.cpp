@@ -29,6 +29,18 @@ CameraLink::CameraLink(CameraConfig config, const CameraFactory& factory)
   fit_.calibration = config_.calibration;
 }
 
+CameraLink::Announced CameraLink::take_transition() {
+  Announced now = Announced::kNothing;
+  if (online_) {
+    now = Announced::kOnline;
+  } else if (!last_error_.empty()) {
+    now = Announced::kOffline;
+  }
+  if (now == Announced::kNothing || now == announced_) return Announced::kNothing;
+  announced_ = now;
+  return now;
+}
+
 void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                       drivers::Clock::time_point now) {
   online_ = false;

@@ -76,6 +76,8 @@ IterationReport ControlLoop::step() {
       report.cameras[i].move_status_stuck = links_[i].move_status_stuck();
       report.cameras[i].unsettled = links_[i].unsettled();
       report.cameras[i].range_mismatches = links_[i].range_mismatches();
+      report.cameras[i].status_changed =
+          links_[i].take_transition() != CameraLink::Announced::kNothing;
     }
     return report;
   };

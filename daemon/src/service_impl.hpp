@@ -112,7 +112,6 @@ struct Service::Impl {
   std::map<std::uint64_t, Subscriber> subscribers;
   std::uint64_t next_subscriber = 1;
   ServiceMetrics metrics;
-  std::vector<bool> last_online;  // per camera, to tell status changes
 
   std::unique_ptr<ControlLoop> loop;
   std::thread thread;

@@ -133,8 +133,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
       if (config_changed) {
         stall_limit_s.store(config->loop.stall_limit_s());
         loop->reconfigure(std::move(*config), options.factory);
-        last_online.clear();  // re-announced: indices may have moved
-        last.reset();         // its cameras may no longer be the configured ones
+        last.reset();  // its cameras may no longer be the configured ones
       } else if (density_changed) {
         loop->set_density(std::move(config->density));
       }
@@ -176,12 +175,8 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
   }
   std::vector<std::shared_ptr<const std::string>> messages;
   if (report && kind == Publication::kIteration) {
-    last_online.resize(report->cameras.size(), false);
-    for (std::size_t i = 0; i < report->cameras.size(); ++i) {
-      const CameraReport& c = report->cameras[i];
-      if (c.online == last_online[i] && report->iteration > 1) continue;
-      if (!c.online && report->iteration == 1 && c.last_error.empty()) continue;
-      last_online[i] = c.online;
+    for (const CameraReport& c : report->cameras) {
+      if (!c.status_changed) continue;
       if (c.online) {
         log_info("camera " + c.id + " online");
       } else {

@@ -137,7 +137,11 @@ TEST(ControlLoopFake, ACameraDyingMidRunLeavesTheLoopAndTheOthersGoing) {
   FakeSite site;
   daemon::ControlLoop loop(site.config, site.factory);
   daemon::IterationReport before;
-  for (int k = 0; k < 3; ++k) before = loop.step();
+  for (int k = 0; k < 3; ++k) {
+    before = loop.step();
+    for (const auto& c : before.cameras)  // announced online by the first report only
+      EXPECT_EQ(c.status_changed, k == 0) << c.id << " at iteration " << before.iteration;
+  }
   ASSERT_FALSE(before.converged);
   site.cams.at("cam3")->set_faults({.offline = true});
   const auto moves = [&](const char* id) { return site.cams.at(id)->calls().moves; };
@@ -149,7 +153,10 @@ TEST(ControlLoopFake, ACameraDyingMidRunLeavesTheLoopAndTheOthersGoing) {
   EXPECT_TRUE(dead.cameras[0].online && dead.cameras[1].online);
   EXPECT_EQ(dead.model_camera_ids, (std::vector<std::string>{"cam1", "cam2"}));
   EXPECT_GT(dead.H, 0.0);
+  EXPECT_TRUE(dead.cameras[2].status_changed);
+  EXPECT_FALSE(dead.cameras[0].status_changed || dead.cameras[1].status_changed);
   const auto after = loop.step();
+  EXPECT_FALSE(after.cameras[2].status_changed) << "still offline is no transition";
   EXPECT_GE(after.cameras[0].cell_mass + after.cameras[1].cell_mass,
             before.cameras[0].cell_mass + before.cameras[1].cell_mass);
   EXPECT_GT(moves("cam1"), moves1);
@@ -159,6 +166,7 @@ TEST(ControlLoopFake, ACameraDyingMidRunLeavesTheLoopAndTheOthersGoing) {
   site.cams.at("cam3")->set_faults({});
   const auto back = loop.step();
   EXPECT_TRUE(back.cameras[2].online) << back.cameras[2].last_error;
+  EXPECT_TRUE(back.cameras[2].status_changed);
   EXPECT_EQ(back.model_camera_ids.size(), 3u);
   const auto rest = run(loop);
   EXPECT_TRUE(rest.back().converged);

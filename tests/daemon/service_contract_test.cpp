@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <future>
 #include <mutex>
 #include <thread>
@@ -87,6 +88,44 @@ json site(bool with_camera) {
   return doc;
 }
 
+json fake_camera(const std::string& id, double x) {
+  json cam = site(true)["cameras"][0];
+  cam["id"] = id;
+  cam["driver"] = "fake";
+  cam["position"][0] = x;
+  cam.erase("url");
+  return cam;
+}
+
+// What a subscriber received, by type, for the test thread to wait on.
+class Messages {
+ public:
+  daemon::Service::Subscriber callback() {
+    return [this](std::shared_ptr<const std::string> text) {
+      std::lock_guard lock(m_);
+      all_.push_back(json::parse(*text));
+      cv_.notify_all();
+    };
+  }
+  std::vector<json> of_type(const std::string& type) {
+    std::lock_guard lock(m_);
+    std::vector<json> out;
+    for (const auto& j : all_)
+      if (j["type"] == type) out.push_back(j);
+    return out;
+  }
+  // Until `done` holds for the messages so far (false after 20 s).
+  bool wait(const std::function<bool(const std::vector<json>&)>& done) {
+    std::unique_lock lock(m_);
+    return cv_.wait_for(lock, 20s, [&] { return done(all_); });
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<json> all_;
+};
+
 const json kGaussian = {{"mean", {1.0, 1.0, 0.0}}, {"sigma", 0.5}, {"weight", 2.0}};
 
 // A callback in flight when unsubscribe() is called finishes before unsubscribe() returns, and
@@ -145,6 +184,37 @@ TEST(ServiceContract, ACallbackMayUnsubscribeItself) {
   service.add_gaussian(kGaussian);
   service.add_gaussian(kGaussian);
   EXPECT_EQ(calls.load(), 1);
+}
+
+// A "camera" message tells a transition: each camera is announced online once, and a new
+// configuration that keeps its connection (here a new loop tolerance) does not announce it again.
+TEST(ServiceContract, CameraMessagesTellTransitionsNotReconfigurations) {
+  json doc = site(false);
+  doc["loop"]["rest_poll_s"] = 0.05;
+  doc["cameras"] = {fake_camera("a", 0.2), fake_camera("b", 4.8)};
+  daemon::Service service(doc, {});
+  Messages rec;
+  std::shared_ptr<const std::string> initial;
+  service.subscribe(rec.callback(), initial);
+  service.start();
+  const auto iterations_of_revision = [](const std::vector<json>& all, std::int64_t revision) {
+    int n = 0;
+    for (const auto& j : all)
+      n += j["type"] == "iteration" && j["state"]["config_revision"] == revision;
+    return n;
+  };
+  const std::int64_t revision = json::parse(*initial)["state"]["config_revision"];
+  ASSERT_TRUE(
+      rec.wait([&](const auto& all) { return iterations_of_revision(all, revision) >= 3; }));
+  const auto before = rec.of_type("camera");
+  ASSERT_EQ(before.size(), 2u);
+  for (const auto& c : before) EXPECT_EQ(c["status"], "online") << c;
+  doc["loop"]["tolerance_deg"] = 0.5;
+  service.put_config(doc);
+  ASSERT_TRUE(
+      rec.wait([&](const auto& all) { return iterations_of_revision(all, revision + 1) >= 3; }));
+  EXPECT_EQ(rec.of_type("camera").size(), 2u) << "cameras re-announced by a reconfiguration";
+  service.stop();
 }
 
 // The loop's heartbeat: responsive while it turns (idle, with no camera), not while a driver call

@@ -58,6 +58,13 @@ class CameraLink {
   const drivers::Calibration& calibration() const noexcept { return fit_.calibration; }
   const std::vector<std::string>& range_mismatches() const noexcept { return fit_.mismatches; }
 
+  enum class Announced { kNothing, kOnline, kOffline };
+  // The camera's online/offline transition since the previous call, once: kOnline when it is
+  // online and was not last announced so, kOffline when it is offline for a reason (a failed
+  // call) and was not last announced so, else kNothing. A new link starts with nothing
+  // announced; a link kept across a reconfiguration keeps what it announced.
+  Announced take_transition();
+
   // Whether `other` reaches the same device the same way (a new calibration or sensing
   // override does not need a new connection).
   bool same_connection(const CameraConfig& other) const;
@@ -85,6 +92,7 @@ class CameraLink {
   std::vector<std::string> logged_mismatches_;  // reported once, not at every reconnect
   bool connected_ = false;
   bool online_ = false;
+  Announced announced_ = Announced::kNothing;
   std::string last_error_;
   std::string settle_problem_;  // why the camera is stuck or unsettled
   bool move_status_stuck_ = false;

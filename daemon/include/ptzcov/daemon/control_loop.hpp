@@ -21,6 +21,9 @@ namespace ptzcov::daemon {
 struct CameraReport {
   std::string id;
   bool online = false;
+  // This report is the first to show the camera online, or offline for the reason in last_error
+  // (CameraLink::take_transition): what the log and the stream's "camera" messages announce.
+  bool status_changed = false;
   std::string last_error;
   std::optional<drivers::NativePose> native;  // measured
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
