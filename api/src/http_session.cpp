@@ -210,18 +210,18 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     msg.body() = http::span_body<const char>::value_type(body_->data(), body_->size());
     msg.keep_alive(keep_alive_);
     msg.prepare_payload();
-    route_ = res.route;
-    status_ = res.status;
+    // Counted before the write, not when it completes: a client that has its answer may ask the
+    // metrics on another connection before this session's completion handler has run.
+    const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+    state_->stats.record_request(method_, res.route, res.status, seconds);
+    daemon::log_debug("api: " + method_ + " " + std::string(res.route) + " " +
+                      std::to_string(res.status));
     lowest().expires_after(state_->write_timeout());
     http::async_write(stream_, msg,
                       beast::bind_front_handler(&HttpSession::on_write, this->shared_from_this()));
   }
 
   void on_write(beast::error_code ec, std::size_t) {
-    const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
-    state_->stats.record_request(method_, route_, status_, seconds);
-    daemon::log_debug("api: " + method_ + " " + std::string(route_) + " " +
-                      std::to_string(status_));
     response_.reset();
     body_.reset();
     if (ec) return close_now();
@@ -269,8 +269,6 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
   std::shared_ptr<const std::string> body_;  // what response_'s span points into
   std::array<char, 4096> discard_{};
   std::string method_ = "GET";
-  std::string_view route_ = "unmatched";
-  int status_ = 0;
   unsigned version_ = 11;
   bool keep_alive_ = false;
   bool closed_ = false;

@@ -114,7 +114,7 @@ std::string ServerStats::exposition(const daemon::ServiceMetrics& s) const {
         .append("\n");
   }
   family(out, "ptzcov_http_request_duration_seconds", "histogram",
-         "Time from a complete request to its response written.");
+         "Time from a complete request to its response ready to send.");
   for (const auto& [route, h] : durations_) {
     const std::string prefix =
         "ptzcov_http_request_duration_seconds_bucket{route=\"" + label_value(route) + "\",le=\"";

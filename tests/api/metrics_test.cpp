@@ -160,6 +160,15 @@ TEST(ApiMetrics, ParseAndCountRequests) {
   EXPECT_EQ(find(after, "ptzcov_http_requests_total",
                  R"(method="GET",route="/api/v1/cameras/{id}",status="404")"),
             1);
+  // A request is counted by the time its client has the answer, even when the metrics are asked
+  // at once on another connection.
+  for (int i = 1; i <= 20; ++i) {
+    EXPECT_EQ(h.get("/api/v1/config").status, 200);
+    types.clear();
+    EXPECT_EQ(find(parse(h.get("/api/v1/metrics").body, types), "ptzcov_http_requests_total",
+                   config_label),
+              configs + 3 + i);
+  }
   // Raw paths never become labels.
   EXPECT_EQ(page.find("d41d8cd98f"), std::string::npos);
   EXPECT_EQ(page.find("e4f9c"), std::string::npos);
