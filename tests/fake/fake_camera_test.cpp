@@ -2,7 +2,10 @@
 // and the recovery from it.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "ptzcov/fake/fake_camera.hpp"
 
@@ -138,6 +141,33 @@ TEST(FakeCamera, EachFaultAndTheRecovery) {
   const auto calls = cam.calls();
   EXPECT_EQ(calls.connects, 3);
   EXPECT_EQ(calls.moves, 4);
+}
+
+// A hung operation ignores its deadline and every other call stays answerable meanwhile (the
+// hang holds no lock); changing the faults releases it.
+TEST(FakeCamera, AHungCallIgnoresItsDeadlineUntilTheFaultsChange) {
+  fake::Setup s = setup();
+  s.faults.hang = fake::Operation::kRead;
+  FakeCamera cam(s, fake::stepping_clock(0.1));
+  ASSERT_TRUE(cam.connect(kNoDeadline).ok());
+  std::atomic<bool> returned{false};
+  drivers::Status status;
+  std::thread reader([&] {
+    drivers::PtzReading r;
+    status = cam.read(r, drivers::Clock::now() + std::chrono::milliseconds(10));
+    returned = true;
+  });
+  while (cam.calls().reads == 0) std::this_thread::yield();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ten times its deadline
+  EXPECT_FALSE(returned.load());
+  drivers::MoveRequest m;
+  m.pan = 0.5;
+  EXPECT_TRUE(cam.absolute_move(m, kNoDeadline).ok());
+  EXPECT_EQ(cam.faults().hang, fake::Operation::kRead);
+  cam.set_faults({});
+  reader.join();
+  EXPECT_TRUE(status.ok()) << status.message;
+  EXPECT_EQ(cam.calls().reads, 1);
 }
 
 TEST(FakeCamera, SteppingClockIsOneTimelineForItsCopies) {

@@ -82,7 +82,22 @@ TEST(FakeOptions, ErrorsNameTheField) {
             std::string::npos);
   EXPECT_EQ(error_of({{"ranges", {{"pan", {0, 0}}, {"tilt", {0, 0}}, {"zoom", {1, 1}}}}}),
             "cameras[2].fake.ranges: advertise at least one axis (min < max)");
+  EXPECT_EQ(error_of({{"hang", "reboot"}}),
+            "cameras[2].fake.hang: unknown operation \"reboot\" (known: connect, read, move, "
+            "stop, snapshot)");
+  EXPECT_EQ(error_of({{"hang", 1}}), "cameras[2].fake.hang: expected a string, got number");
   EXPECT_EQ(error_of(json::object()), "");
+}
+
+TEST(FakeOptions, HangNamesTheOperationThatNeverReturns) {
+  for (const auto op : {fake::Operation::kConnect, fake::Operation::kRead, fake::Operation::kMove,
+                        fake::Operation::kStop, fake::Operation::kSnapshot}) {
+    const json j = {{"hang", fake::operation_name(op)}};
+    const auto o = fake::options_from_json(j, "fake");
+    EXPECT_EQ(o.hang, op) << j;
+    EXPECT_EQ(fake::resolve(o, demo_calibration(), "cam3", "fake").faults.hang, op) << j;
+  }
+  EXPECT_FALSE(fake::resolve({}, demo_calibration(), "cam3", "fake").faults.hang);
 }
 
 }  // namespace

@@ -18,35 +18,41 @@ Status make(StatusCode code, std::string message) {
   return s;
 }
 
-const char* name(Operation op) {
-  switch (op) {
-    case Operation::kConnect:
-      return "connect";
-    case Operation::kRead:
-      return "read";
-    case Operation::kMove:
-      return "absolute_move";
-    case Operation::kStop:
-      return "stop";
-    case Operation::kSnapshot:
-      return "snapshot";
-  }
-  return "call";
-}
-
 bool in_range(double v, const drivers::Range& r) {
   constexpr double kSlack = 1e-9;  // the ONVIF driver's: values printed back at full precision
   return v >= r.min - kSlack && v <= r.max + kSlack;
 }
 
+constexpr std::pair<Operation, const char*> kOperations[] = {{Operation::kConnect, "connect"},
+                                                             {Operation::kRead, "read"},
+                                                             {Operation::kMove, "move"},
+                                                             {Operation::kStop, "stop"},
+                                                             {Operation::kSnapshot, "snapshot"}};
+
 }  // namespace
 
-FakeCamera::FakeCamera(Setup setup, drivers::SimClock clock)
-    : setup_(std::move(setup)), now_(std::move(clock)), motion_(setup_.initial, setup_.speeds) {}
+const char* operation_name(Operation op) {
+  for (const auto& [o, n] : kOperations)
+    if (o == op) return n;
+  return "call";
+}
 
-Status FakeCamera::enter(Operation op, std::int64_t& counter) {
+std::optional<Operation> operation_named(std::string_view name) {
+  for (const auto& [o, n] : kOperations)
+    if (name == n) return o;
+  return std::nullopt;
+}
+
+FakeCamera::FakeCamera(Setup setup, drivers::SimClock clock)
+    : setup_(std::move(setup)),
+      now_(std::move(clock)),
+      motion_(setup_.initial, setup_.speeds),
+      faults_(setup_.faults) {}
+
+Status FakeCamera::enter(Operation op, std::int64_t& counter, std::unique_lock<std::mutex>& lock) {
   ++counter;
-  const std::string what = std::string("fake ") + name(op) + ": ";
+  faults_changed_.wait(lock, [&] { return faults_.hang != op; });
+  const std::string what = std::string("fake ") + operation_name(op) + ": ";
   if (faults_.offline) {
     connected_ = false;
     return make(StatusCode::kUnreachable, what + "connection refused (injected)");
@@ -67,16 +73,16 @@ Status FakeCamera::enter(Operation op, std::int64_t& counter) {
 }
 
 Status FakeCamera::connect(drivers::Deadline) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   connected_ = false;
-  if (Status s = enter(Operation::kConnect, calls_.connects); !s.ok()) return s;
+  if (Status s = enter(Operation::kConnect, calls_.connects, lock); !s.ok()) return s;
   connected_ = true;
   return Status::Ok();
 }
 
 Status FakeCamera::read(drivers::PtzReading& out, drivers::Deadline) {
-  std::lock_guard lock(mutex_);
-  if (Status s = enter(Operation::kRead, calls_.reads); !s.ok()) return s;
+  std::unique_lock lock(mutex_);
+  if (Status s = enter(Operation::kRead, calls_.reads, lock); !s.ok()) return s;
   if (faults_.no_position) {
     return make(StatusCode::kBadResponse, "fake read: the status holds no Position (injected)");
   }
@@ -87,8 +93,8 @@ Status FakeCamera::read(drivers::PtzReading& out, drivers::Deadline) {
 }
 
 Status FakeCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline) {
-  std::lock_guard lock(mutex_);
-  if (Status s = enter(Operation::kMove, calls_.moves); !s.ok()) return s;
+  std::unique_lock lock(mutex_);
+  if (Status s = enter(Operation::kMove, calls_.moves, lock); !s.ok()) return s;
   struct Axis {
     const std::optional<double>& value;
     const drivers::Range& range;
@@ -101,11 +107,11 @@ Status FakeCamera::absolute_move(const drivers::MoveRequest& move, drivers::Dead
     if (!a.value) continue;
     if (!a.range.present()) {
       return make(StatusCode::kUnsupported,
-                  std::string("fake absolute_move: the camera has no ") + a.name + " axis");
+                  std::string("fake move: the camera has no ") + a.name + " axis");
     }
     if (!std::isfinite(*a.value) || !in_range(*a.value, a.range)) {
       return make(StatusCode::kInvalidArgument,
-                  std::string("fake absolute_move: ") + a.name + " " + std::to_string(*a.value) +
+                  std::string("fake move: ") + a.name + " " + std::to_string(*a.value) +
                       " is outside the advertised " + std::to_string(a.range.min) + ".." +
                       std::to_string(a.range.max));
     }
@@ -115,21 +121,24 @@ Status FakeCamera::absolute_move(const drivers::MoveRequest& move, drivers::Dead
 }
 
 Status FakeCamera::stop(drivers::Deadline) {
-  std::lock_guard lock(mutex_);
-  if (Status s = enter(Operation::kStop, calls_.stops); !s.ok()) return s;
+  std::unique_lock lock(mutex_);
+  if (Status s = enter(Operation::kStop, calls_.stops, lock); !s.ok()) return s;
   motion_.stop(now_(), true, true);
   return Status::Ok();
 }
 
 Status FakeCamera::snapshot(std::vector<std::uint8_t>&, drivers::Deadline) {
-  std::lock_guard lock(mutex_);
-  if (Status s = enter(Operation::kSnapshot, calls_.snapshots); !s.ok()) return s;
+  std::unique_lock lock(mutex_);
+  if (Status s = enter(Operation::kSnapshot, calls_.snapshots, lock); !s.ok()) return s;
   return make(StatusCode::kUnsupported, "fake snapshot: the fake driver renders no images");
 }
 
 void FakeCamera::set_faults(Faults faults) {
-  std::lock_guard lock(mutex_);
-  faults_ = std::move(faults);
+  {
+    std::lock_guard lock(mutex_);
+    faults_ = std::move(faults);
+  }
+  faults_changed_.notify_all();
 }
 
 Faults FakeCamera::faults() const {

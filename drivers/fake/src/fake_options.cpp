@@ -58,6 +58,14 @@ Options options_from_json(const json& value, const std::string& where) {
   if (j.has("speed")) o.speed = axes(j.object("speed"), true);
   if (j.has("initial")) o.initial = axes(j.object("initial"), false);
   if (j.has("ranges")) o.ranges = ranges(j.object("ranges"));
+  if (const json* v = j.find("hang")) {
+    const std::string op = f::string(*v, j.path_of("hang"));
+    o.hang = operation_named(op);
+    if (!o.hang) {
+      fail(j.path_of("hang"),
+           "unknown operation \"" + op + "\" (known: connect, read, move, stop, snapshot)");
+    }
+  }
   j.finish();
   return o;
 }
@@ -95,6 +103,7 @@ Setup resolve(const Options& o, const drivers::Calibration& cal, const std::stri
   s.speeds.tilt = o.speed.tilt.value_or(kDefaultTurnRate * std::abs(cal.tilt.native_per_radian()));
   s.speeds.zoom = o.speed.zoom.value_or(0.5 * (cal.zoom.native_max() - cal.zoom.native_min()));
   s.device = {"ptzcov", "fake PTZ", "fake", "FAKE-" + id};
+  s.faults.hang = o.hang;
   return s;
 }
 

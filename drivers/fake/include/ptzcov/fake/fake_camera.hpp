@@ -3,9 +3,11 @@
 // processes.
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +27,15 @@ struct Faults {
   bool no_position = false;   // reads get a status without a position: kBadResponse
   // These operations fail with this code (e.g. kSoapFault for a jammed motor on kMove).
   std::map<Operation, drivers::StatusCode> fail;
+  // Calls of this operation never return, whatever their deadline, until the faults change: the
+  // one failure no deadline bounds (a driver bug, a wedged socket), which the watchdog is for.
+  std::optional<Operation> hang;
 };
+
+// The name an operation has in messages and in the "fake" configuration block ("connect",
+// "read", "move", "stop", "snapshot"), and back (nullopt for an unknown name).
+const char* operation_name(Operation op);
+std::optional<Operation> operation_named(std::string_view name);
 
 // A fake device, every field resolved (see fake_options.hpp for the defaults).
 struct Setup {
@@ -33,6 +43,7 @@ struct Setup {
   drivers::NativePose initial;
   drivers::Motion::Speeds speeds;  // native units per second
   drivers::DeviceInfo device;
+  Faults faults;  // from the start
 };
 
 // Calls made so far, failed ones included.
@@ -58,7 +69,8 @@ class FakeCamera final : public drivers::PtzCamera {
   const drivers::DeviceInfo& device_info() const override { return setup_.device; }
   const drivers::PtzRanges& ranges() const override { return setup_.ranges; }
 
-  // Any thread; they take effect at the next call. set_faults({}) is a recovery.
+  // Any thread; they take effect at the next call (and release a hung one). set_faults({}) is a
+  // recovery.
   void set_faults(Faults faults);
   Faults faults() const;
   CallCounts calls() const;
@@ -66,12 +78,14 @@ class FakeCamera final : public drivers::PtzCamera {
   drivers::NativePose position() const;
 
  private:
-  // The fault answer for `op`, counted; ok when the call may proceed. Needs mutex_.
-  drivers::Status enter(Operation op, std::int64_t& counter);
+  // The fault answer for `op`, counted; ok when the call may proceed. `lock` holds mutex_ (a hang
+  // waits on it).
+  drivers::Status enter(Operation op, std::int64_t& counter, std::unique_lock<std::mutex>& lock);
 
   Setup setup_;
   drivers::SimClock now_;
   mutable std::mutex mutex_;  // guards everything below
+  std::condition_variable faults_changed_;
   drivers::Motion motion_;
   Faults faults_;
   CallCounts calls_;

@@ -3,13 +3,15 @@
 //   "driver": "fake",
 //   "fake": {"speed": {"pan": 0.5, "tilt": 0.5, "zoom": 0.5},   native units per second, > 0
 //            "initial": {"pan": 0, "tilt": -0.5, "zoom": 0},    native, inside the advertised range
-//            "ranges": {"pan": [-1, 1], "tilt": [-1, 1], "zoom": [0, 1]}}   advertised
+//            "ranges": {"pan": [-1, 1], "tilt": [-1, 1], "zoom": [0, 1]},   advertised
+//            "hang": "read"}   that operation never returns (connect, read, move, stop, snapshot)
 //
 // Every field is optional. Defaults: the ranges are the calibration's native ranges (so a
 // camsim --print-config entry with "driver": "fake" advertises what that simulated camera
 // does), [x, x] advertises no such axis; the initial pose is the middle of each range; pan and
 // tilt turn at 90 degrees per second (through the calibration's native-per-degree), zoom crosses
-// half its native range per second.
+// half its native range per second; no operation hangs. "hang" is there to test what a driver
+// call that ignores its deadline does to a daemon (its watchdog), in a real process.
 #pragma once
 
 #include <array>
@@ -36,6 +38,7 @@ struct Options {
   Axes speed;
   Axes initial;
   Ranges ranges;
+  std::optional<Operation> hang;
   bool operator==(const Options&) const = default;
 };
 
