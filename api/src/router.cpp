@@ -69,8 +69,24 @@ std::string id_of(const json& j) {
 
 // ---- handlers --------------------------------------------------------------------------------
 
-Response health(Call&) {
-  return json_response(200, {{"status", "ok"}, {"api", "v1"}});
+// Liveness for monitors and load balancers: the API answers, and the control loop is not hung
+// (the same test as the systemd watchdog's).
+Response health(Call& c) {
+  using Loop = daemon::Service::LoopHealth;
+  switch (c.service.loop_health()) {
+    case Loop::kStalled:
+      return json_response(503, {{"status", "stalled"},
+                                 {"api", "v1"},
+                                 {"loop", "stalled"},
+                                 {"reason",
+                                  "the control loop has shown no progress for longer than "
+                                  "loop.stall_timeout_s"}});
+    case Loop::kTurning:
+      return json_response(200, {{"status", "ok"}, {"api", "v1"}, {"loop", "running"}});
+    case Loop::kNotRunning:
+      break;
+  }
+  return json_response(200, {{"status", "ok"}, {"api", "v1"}, {"loop", "not running"}});
 }
 
 Response get_state(Call& c) {

@@ -55,11 +55,11 @@ void Service::stop() {
   s.heartbeat.store(0);
 }
 
-bool Service::loop_responsive() const {
+Service::LoopHealth Service::loop_health() const {
   const std::int64_t last = impl_->heartbeat.load();
-  if (last == 0) return false;
+  if (last == 0) return LoopHealth::kNotRunning;
   const auto age = SteadyClock::now() - SteadyClock::time_point(SteadyClock::duration(last));
-  return age <= seconds(impl_->stall_limit_s.load());
+  return age <= seconds(impl_->stall_limit_s.load()) ? LoopHealth::kTurning : LoopHealth::kStalled;
 }
 
 void Service::Impl::beat() noexcept {

@@ -5,6 +5,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -109,6 +110,57 @@ TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
     return m.find("READY=1") != std::string::npos;
   });
   EXPECT_EQ(ready, messages.begin()) << "something was sent before READY=1";
+}
+
+// A driver call that ignores its deadline (the fake's "hang" on cam3's moves) hangs the loop: the
+// watchdog, fed at first, is withheld once loop.stall_timeout_s passes without progress, and
+// /health says so with a 503 while the API goes on answering. SIGTERM then ends the process (exit
+// 1) instead of waiting forever for the hung thread.
+TEST(PtzcovdLifecycle, AHungLoopStopsFeedingTheWatchdog) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("hung");
+  const fs::path config = test::write_daemon_files(sim, dir, {{"stall_timeout_s", 1.5}});
+  json doc = json::parse(test::slurp(config));
+  for (auto& cam : doc["cameras"]) {
+    cam["driver"] = "fake";
+    for (const char* key : {"url", "user", "password"}) cam.erase(key);
+  }
+  doc["cameras"][2]["fake"] = {{"hang", "move"}};
+  std::ofstream(config) << doc.dump();
+  NotifySocket notify(dir / "notify.sock");
+  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  test::DaemonProcess daemon(dir);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s)) << "never fed while the loop turned";
+  ASSERT_TRUE(daemon.process().wait_for_output("the watchdog is no longer fed", 15s))
+      << daemon.process().output();
+  const auto count_fed = [&] {
+    const auto messages = notify.messages();
+    return std::count_if(messages.begin(), messages.end(), [](const std::string& m) {
+      return m.find("WATCHDOG=1") != std::string::npos;
+    });
+  };
+  const auto fed = count_fed();
+  // Five watchdog periods (200 ms each): a fed watchdog would have had about five more.
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(count_fed(), fed) << "fed while the loop is hung";
+  const auto health = test::http(daemon.port(), "GET", "/api/v1/health", {}, "");
+  EXPECT_EQ(health.status, 503);
+  EXPECT_EQ(health.json().at("loop"), "stalled");
+  EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/config").status, 200);
+  EXPECT_TRUE(daemon.process().running());
+  const auto t0 = std::chrono::steady_clock::now();
+  daemon.process().signal(SIGTERM);
+  const auto code = daemon.process().wait_exit(10s);
+  ASSERT_TRUE(code.has_value()) << "still running 10 s after SIGTERM, waiting for a hung loop";
+  EXPECT_EQ(*code, 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+  EXPECT_NE(daemon.process().output().find("exiting without it"), std::string::npos)
+      << daemon.process().output();
 }
 
 // SIGHUP re-reads the file; a bad file is refused and the running configuration kept.

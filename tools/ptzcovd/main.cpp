@@ -7,7 +7,9 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -56,6 +58,31 @@ void install_signal_handlers() {
   sigaction(SIGHUP, &sa, nullptr);
   sa.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &sa, nullptr);  // a peer closing mid-write is an error code, not a death
+}
+
+// Stops the loop, waiting as long as it shows progress. A loop hung in a driver call that ignores
+// its deadline would never be joined: once it is stalled (the watchdog's test), the process exits
+// without it; every acknowledged write is already durable in the state directory.
+int stop_or_abandon(daemon::Service& service) {
+  auto stopped = std::make_shared<std::promise<void>>();
+  auto done = stopped->get_future();
+  std::thread stopper([&service, stopped] {
+    service.stop();
+    stopped->set_value();
+  });
+  while (done.wait_for(std::chrono::milliseconds(50)) == std::future_status::timeout) {
+    if (service.loop_health() != daemon::Service::LoopHealth::kStalled) continue;
+    log_error(
+        "the control loop is hung (in a camera call that ignores its deadline); exiting "
+        "without it");
+    stopper.detach();
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(1);  // destructors would wait for the hung thread, or terminate on it
+  }
+  stopper.join();
+  log_info("stopped");
+  return 0;
 }
 
 std::optional<std::string> read_file(const std::string& path) {
@@ -209,9 +236,7 @@ int run(const daemon_cli::DaemonOptions& o) {
   daemon_cli::notify_stopping();
   log_info("stopping");
   server.stop();
-  service->stop();
-  log_info("stopped");
-  return 0;
+  return stop_or_abandon(*service);
 }
 
 }  // namespace

@@ -61,11 +61,15 @@ class Service {
   // by their deadlines) and joins it; safe to call twice.
   void start();
   void stop();
-  // Whether the loop thread is running and has shown progress (a turn of its loop: it turns at
-  // least once a second when idle, and an iteration is bounded by its camera deadlines) within
-  // loop.stall_timeout_s. ptzcovd feeds systemd's watchdog only while this holds, so that a
-  // hung loop gets the service restarted.
-  bool loop_responsive() const;
+  // The loop thread: not started (or stopped), turning (it has shown progress, a turn of its
+  // loop, within loop.stall_timeout_s: it turns at least once a second when idle, and an
+  // iteration is bounded by its camera deadlines), or stalled (running, but silent for longer:
+  // a driver call that ignores its deadline, a deadlock).
+  enum class LoopHealth { kNotRunning, kTurning, kStalled };
+  LoopHealth loop_health() const;
+  // ptzcovd feeds systemd's watchdog only while this holds, so that a hung loop gets the service
+  // restarted; GET /health answers 503 while the loop is stalled.
+  bool loop_responsive() const { return loop_health() == LoopHealth::kTurning; }
 
   // ---- reads: any thread, never wait for the loop ------------------------------------------
   // GET /state: the last published state document, serialized once per publication.
