@@ -6,4 +6,5 @@ target_link_libraries(ptzcovd_tests PRIVATE ptzcov_flags ptzcov_test_support ptz
                                             Boost::headers Threads::Threads GTest::gtest_main)
 ptzcov_test_paths(ptzcovd_tests PROGRAMS ptzcov ptzcovd
                   SOURCES daemon_client.cpp ptzcovd_test.cpp lifecycle_test.cpp)
+ptzcov_beast_sources(daemon_client.cpp)
 ptzcov_discover_tests(ptzcovd_tests TIMEOUT 180 INTEGRATION)
