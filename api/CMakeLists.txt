@@ -36,7 +36,7 @@ target_include_directories(ptzcov_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ptzcov_api
   PUBLIC ptzcov_daemon
-  PRIVATE ptzcov_flags Boost::headers OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json
+  PRIVATE ptzcov_flags ptzcov_fields Boost::headers OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json
           Threads::Threads)
 ptzcov_beast_sources(src/server.cpp src/listener.cpp src/http_session.cpp src/websocket_session.cpp
                      src/sessions.cpp)

@@ -13,6 +13,7 @@
 #include "ptzcov/api/routes.hpp"
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/service.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "static_files.hpp"
 #include "url.hpp"
 
@@ -391,6 +392,12 @@ Response Router::dispatch(const Request& request) const {
       if (!is_json_type(request.content_type)) {
         return error_response(415, "unsupported_media_type",
                               "the body must be sent as Content-Type: application/json");
+      }
+      try {
+        // Bounded before parsing: a deep body would overflow a handler's stack when copied.
+        fields::check_depth(request.body, "(body)");
+      } catch (const fields::FieldError& e) {
+        return error_response(400, "invalid", "the body is " + e.reason());
       }
       auto tracker = std::make_shared<PathTracker>();
       try {

@@ -149,7 +149,31 @@ void Object::finish() const {
   }
 }
 
+void check_depth(std::string_view text, const std::string& name, bool comments, int max_depth) {
+  int depth = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;  // the escaped character, a quote included
+    } else if (comments && c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (comments && c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+      const auto end = text.find("*/", i + 2);
+      i = end == std::string_view::npos ? text.size() : end + 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) {
+        throw FieldError(name,
+                         "nested deeper than " + std::to_string(max_depth) + " levels (the limit)");
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 Json parse(const std::string& text, const std::string& name, bool comments) {
+  check_depth(text, name, comments);
   try {
     return Json::parse(text, nullptr, true, comments);
   } catch (const Json::exception& e) {  // parse_error, and out_of_range for 1e999

@@ -74,5 +74,30 @@ TEST(FieldsReader, ParseNamesTheDocumentAndTakesCommentsWhenAsked) {
   EXPECT_EQ(huge.rfind("body: malformed JSON", 0), 0u) << huge;
 }
 
+// Nesting is bounded before parsing: brackets inside strings (escaped quotes included) and
+// inside comments do not count, and a 100 000-deep document is refused without being built.
+TEST(FieldsReader, NestingBeyondTheLimitIsRefusedBeforeParsing) {
+  const auto nested = [](int depth, const std::string& open, const std::string& close) {
+    std::string text;
+    for (int i = 0; i < depth; ++i) text += open;
+    for (int i = 0; i < depth; ++i) text += close;
+    return text;
+  };
+  EXPECT_EQ(f::parse(nested(f::kMaxDepth, "[", "]"), "body").size(), 1u);
+  EXPECT_EQ(refusal([&] { f::parse(nested(f::kMaxDepth + 1, "[", "]"), "body"); }),
+            "body: nested deeper than 64 levels (the limit)");
+  EXPECT_EQ(refusal([&] { f::parse(nested(100000, "{\"a\":", "}") + "", "body"); }),
+            "body: nested deeper than 64 levels (the limit)");
+  const std::string brackets(200, '[');
+  EXPECT_EQ(f::parse("{\"s\": \"" + brackets + "\\\"" + brackets + "\"}", "body")["s"]
+                .get<std::string>()
+                .size(),
+            401u);
+  EXPECT_EQ(f::parse("// " + brackets + "\n/* " + brackets + " */ [1]", "file", true)[0], 1);
+  EXPECT_EQ(refusal([&] { f::check_depth("[[[", "x", false, 2); }),
+            "x: nested deeper than 2 levels (the limit)");
+  EXPECT_NO_THROW(f::check_depth("[[]][[]]", "x", false, 2));
+}
+
 }  // namespace
 }  // namespace ptzcov

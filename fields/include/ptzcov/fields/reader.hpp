@@ -86,8 +86,20 @@ class Object {
   bool allow_unknown_ = false;
 };
 
+// How deep documents may nest: far beyond any real configuration, state file or request (they
+// nest under ten levels), and far below what a recursive copy of the parsed value needs of a
+// thread's stack (a 200 KB body can nest 100 000 deep).
+inline constexpr int kMaxDepth = 64;
+
+// Throws FieldError(name, "nested deeper than ... levels (the limit)") when `text` opens more than
+// `max_depth` arrays or objects inside one another; strings, and comments when `comments`, are
+// skipped. One pass, no allocation: run it before parsing whatever comes from outside.
+void check_depth(std::string_view text, const std::string& name, bool comments = false,
+                 int max_depth = kMaxDepth);
+
 // A document from text: JSON with // and /* */ comments allowed when `comments`; malformed
-// text (and numbers beyond the double range, such as 1e999) is a FieldError naming `name`.
+// text, nesting beyond kMaxDepth, and numbers beyond the double range (such as 1e999) are a
+// FieldError naming `name`.
 Json parse(const std::string& text, const std::string& name, bool comments = false);
 
 }  // namespace ptzcov::fields
