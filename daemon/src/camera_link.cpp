@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "ptzcov/daemon/log.hpp"
+#include "ptzcov/drivers/printable.hpp"
 #include "ptzcov/drivers/settle.hpp"
 
 namespace ptzcov::daemon {
@@ -46,7 +47,10 @@ void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
   online_ = false;
   connected_ = false;
   ++io_errors_;
-  last_error_ = std::string(drivers::to_string(status.code)) + ": " + status.message;
+  // The camera's words (a fault reason, a reason phrase) are bounded and escaped here, once, for
+  // every place last_error goes: the state, the stream, the log.
+  last_error_ =
+      std::string(drivers::to_string(status.code)) + ": " + drivers::printable(status.message);
   backoff_s_ = backoff_s_ == 0.0 ? loop.retry_min_s : std::min(2.0 * backoff_s_, loop.retry_max_s);
   retry_at_ = now + std::chrono::duration_cast<drivers::Clock::duration>(
                         std::chrono::duration<double>(backoff_s_));
@@ -139,7 +143,7 @@ bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopCon
   }
   // Not at rest by the deadline: still online; the loop reads the pose it reached next iteration.
   const std::string what = "did not settle within " + seconds_text(loop.settle_timeout_s) +
-                           " s: " + settled.status.message;
+                           " s: " + drivers::printable(settled.status.message);
   if (settled.stuck_moving) {
     move_status_stuck_ = true;
     settle_problem_ = what + "; its rest is judged by position alone until it reports rest";

@@ -8,10 +8,13 @@
 #include <mutex>
 #include <string>
 
+#include "ptzcov/drivers/printable.hpp"
+
 namespace ptzcov::daemon {
 namespace {
 
 std::atomic<int> threshold{static_cast<int>(LogLevel::kInfo)};
+constexpr std::size_t kMaxLogBytes = 16 << 10;  // a line; a whole problem list fits
 
 // journald sets JOURNAL_STREAM for services whose stderr it reads; only then are the <N>
 // prefixes wanted (on a terminal they are noise).
@@ -55,8 +58,11 @@ void set_log_sink(LogSink s) {
   sink() = std::move(s);
 }
 
-void log(LogLevel level, std::string_view message) {
+void log(LogLevel level, std::string_view raw) {
   if (static_cast<int>(level) > threshold.load()) return;
+  // One line per message whatever it quotes: a newline in a camera's text must not start a line
+  // of its own (under journald, "\n<0>..." would be an emergency).
+  const std::string message = drivers::printable(raw, kMaxLogBytes);
   // One write per line, under the lock, so that lines from different threads never interleave.
   std::lock_guard lock(log_mutex());
   if (sink()) {
