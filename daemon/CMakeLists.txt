@@ -8,6 +8,7 @@ add_library(ptzcov_daemon
   src/config_book.cpp
   src/control_loop.cpp
   src/density_book.cpp
+  src/density_limits.cpp
   src/log.cpp
   src/service.cpp
   src/service_error.cpp

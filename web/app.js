@@ -50,7 +50,16 @@ function applyState(s) {
   it.textContent = String(s.iteration);
   it.dataset.value = String(s.iteration);
   $("h-value").textContent = s.H === null ? "–" : formatH(s.H);
-  $("loop-state").textContent = s.paused ? "paused" : s.converged ? "converged (at rest)" : "running";
+  $("loop-state").textContent = s.loop_error ? "failing" : s.paused ? "paused"
+    : s.converged ? "converged (at rest)" : "running";
+  // The loop goes on after a failed iteration, showing the last good one: say so, loudly.
+  const failure = $("loop-error");
+  failure.hidden = !s.loop_error;
+  failure.textContent = s.loop_error
+    ? "Iterations are failing (" + s.loop_error.failures + " in a row since " +
+      new Date(s.loop_error.since).toLocaleTimeString() + "): " + s.loop_error.message +
+      ". The view shows the last iteration that succeeded."
+    : "";
   const online = s.cameras.filter((c) => c.status === "online").length;
   $("cameras-online").textContent = online + " of " + s.cameras.length;
   $("cameras-online").dataset.value = String(online);
@@ -114,7 +123,7 @@ function renderCameras(cameras) {
     tr.append(id, st, td(pan), td(tilt), td(zoom),
               td(c.half_angle_deg === null ? "–" : fmt(c.half_angle_deg, 2) + "°"), td(target),
               td(fmt(c.cell_mass, 3)), td(String(c.io_errors)),
-              td(c.last_error || "", c.last_error ? "error-text" : ""));
+              td(c.last_error || "", !c.last_error ? "" : c.status === "online" ? "warn-text" : "error-text"));
     tbody.append(tr);
   });
 }
@@ -154,6 +163,7 @@ function handleMessage(msg) {
     case "state":
     case "iteration":
     case "control":
+    case "loop_error":
       applyState(msg.state);
       break;
     case "camera":

@@ -85,6 +85,9 @@ std::string ServerStats::exposition(const daemon::ServiceMetrics& s) const {
           static_cast<double>(s.camera_io_errors));
   gauge("ptzcov_last_iteration_seconds", "Wall time of the last iteration, settling included.",
         s.last_iteration_seconds);
+  counter("ptzcov_iteration_failures_total",
+          "Iterations that failed (the state's loop_error says why; the loop goes on).",
+          static_cast<double>(s.iteration_failures));
   counter("ptzcov_compute_seconds_total", "Time spent in the coverage core.",
           s.compute_seconds_total);
   counter("ptzcov_state_saves_total", "State files written.", static_cast<double>(s.state_saves));

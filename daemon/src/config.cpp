@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptzcov/daemon/density_limits.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 #include "ptzcov/fields/reader.hpp"
 #include "ptzcov/scenario/scenario.hpp"
@@ -230,6 +231,9 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
       [&] { model = scenario::parse_model(top.object("model").json(), "model", defaults); });
   problems.check(
       [&] { density = scenario::parse_density(top.object("density").json(), "density", 3); });
+  problems.check([&] {
+    if (grid) DensityLimits::of(*grid).check(density, "density");
+  });
   DaemonConfig config{grid.value_or(coverage::Grid(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(),
                                                    Eigen::Vector3i::Ones())),
                       model,

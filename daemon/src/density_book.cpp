@@ -103,12 +103,13 @@ bool DensityBook::id_taken(const std::string& id) const {
   return has(gaussians_) || has(events_);
 }
 
-void DensityBook::replace(const json& doc) {
+void DensityBook::replace(const json& doc, const DensityLimits& limits) {
   DensityBook next = *this;
   as_request([&] {
     f::Object j(doc, "");
     next.base_ = 0.0;
     j.read_non_negative("base", next.base_);
+    limits.check_base(next.base_, "base");
     // "events" is accepted and ignored so that what GET returns can be edited and PUT back:
     // events are posted and expire on their own, a PUT never replaces them.
     (void)j.find("events");
@@ -122,6 +123,7 @@ void DensityBook::replace(const json& doc) {
       for (std::size_t k = 0; k < list->size(); ++k) {
         const std::string at = f::index("gaussians", k);
         DensityComponent c = parse_gaussian((*list)[k], at);
+        limits.check_gaussian(c.sigma, c.weight, at);
         if (!c.id.empty() && next.id_taken(c.id))
           throw conflict(at + ".id", "duplicate id " + c.id);
         next.gaussians_.push_back(c);
@@ -134,8 +136,12 @@ void DensityBook::replace(const json& doc) {
   *this = std::move(next);
 }
 
-const DensityComponent& DensityBook::add_gaussian(const json& doc) {
-  DensityComponent c = as_request([&] { return parse_gaussian(doc, ""); });
+const DensityComponent& DensityBook::add_gaussian(const json& doc, const DensityLimits& limits) {
+  DensityComponent c = as_request([&] {
+    DensityComponent parsed = parse_gaussian(doc, "");
+    limits.check_gaussian(parsed.sigma, parsed.weight, "");
+    return parsed;
+  });
   if (gaussians_.size() + events_.size() >= kMaxComponents) {
     throw conflict("", "the density already has " + std::to_string(kMaxComponents) + " components");
   }
@@ -152,8 +158,13 @@ void DensityBook::remove_gaussian(const std::string& id) {
   gaussians_.erase(it);
 }
 
-const DensityComponent& DensityBook::add_event(const json& doc, std::int64_t now_ms) {
-  DensityComponent c = as_request([&] { return parse_event(doc, "", false); });
+const DensityComponent& DensityBook::add_event(const json& doc, std::int64_t now_ms,
+                                               const DensityLimits& limits) {
+  DensityComponent c = as_request([&] {
+    DensityComponent parsed = parse_event(doc, "", false);
+    limits.check_gaussian(parsed.sigma, parsed.weight, "");
+    return parsed;
+  });
   if (c.ttl_s > kMaxTtlSeconds) throw invalid("ttl_s", "longer than a year");
   if (gaussians_.size() + events_.size() >= kMaxComponents) {
     throw conflict("", "the density already has " + std::to_string(kMaxComponents) + " components");
@@ -162,6 +173,16 @@ const DensityComponent& DensityBook::add_event(const json& doc, std::int64_t now
   c.id = fresh_id('e');
   events_.push_back(c);
   return events_.back();
+}
+
+void DensityBook::check(const DensityLimits& limits) const {
+  as_request([&] {
+    limits.check_base(base_, "base");
+    for (std::size_t k = 0; k < gaussians_.size(); ++k)
+      limits.check_gaussian(gaussians_[k].sigma, gaussians_[k].weight, f::index("gaussians", k));
+    for (std::size_t k = 0; k < events_.size(); ++k)
+      limits.check_gaussian(events_[k].sigma, events_[k].weight, f::index("events", k));
+  });
 }
 
 bool DensityBook::expire(std::int64_t now_ms) {

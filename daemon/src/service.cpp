@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptzcov/daemon/log.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "ptzcov/render/render.hpp"
 #include "service_impl.hpp"
 
@@ -119,9 +120,25 @@ Service::Service(json config_doc, Options options) {
   bool tokens_added = false;
   for (const auto& e : s.options.tokens.entries())
     tokens_added = s.tokens.add_hashed(e.role, e.sha256_hex) || tokens_added;
-  if (tokens_added && s.store) s.store->save(kTokensDoc, s.tokens.to_json());
-  // Whatever was chosen is saved, so that the state directory always matches what runs.
-  if (s.store) s.save_accepted(s.accepted, true, true);
+  // What runs is saved where it differs from what the directory holds, so that the directory
+  // matches what runs; an unchanged state is not rewritten (a daemon with valid state starts on
+  // a full disk), and a failed save leaves the daemon running on what it loaded: its writes
+  // answer 503 until the disk recovers.
+  if (s.store) {
+    const auto differs = [&](std::string_view name, const json& doc) {
+      const auto held = s.store->load(name);
+      return !held.doc || held.from_backup || *held.doc != doc;
+    };
+    try {
+      if (tokens_added) s.store->save(kTokensDoc, s.tokens.to_json());
+      const bool config = differs(kConfigDocument, config_record(s.accepted));
+      const bool density = differs(kDensityDocument, density_record(s.accepted));
+      if (config || density) s.save_accepted(s.accepted, config, density);
+    } catch (const std::exception& e) {
+      log_error(std::string("state: not saved at start-up, running on the loaded state: ") +
+                e.what());
+    }
+  }
   DaemonConfig running = s.accepted.config.config();
   running.density = s.accepted.density.effective();
   s.publish(nullptr, running, nullptr, Publication::kInitial);
@@ -239,9 +256,14 @@ json Service::put_config(const json& doc) {
   const auto density = doc.find("density");
   impl_->write(true, density != doc.end(), [&](AcceptedState& next) {
     next.config.replace(doc);
-    if (density == doc.end()) return;
+    // The density kept (or the one given) must suit the new site too.
+    const DensityLimits limits = DensityLimits::of(next.config.config().grid);
     try {
-      next.density.replace(*density);
+      if (density == doc.end()) {
+        next.density.check(limits);
+      } else {
+        next.density.replace(*density, limits);
+      }
     } catch (const ServiceError& e) {
       throw ServiceError(e.kind(), e.what(),
                          e.field().empty() ? "density" : "density." + e.field());
@@ -268,14 +290,17 @@ void Service::delete_camera(const std::string& id) {
 }
 
 json Service::put_density(const json& doc) {
-  impl_->write(false, true, [&](AcceptedState& next) { next.density.replace(doc); });
+  impl_->write(false, true, [&](AcceptedState& next) {
+    next.density.replace(doc, DensityLimits::of(next.config.config().grid));
+  });
   return density();
 }
 
 json Service::add_gaussian(const json& gaussian) {
   json added;
   impl_->write(false, true, [&](AcceptedState& next) {
-    added = component_to_json(next.density.add_gaussian(gaussian), false);
+    added = component_to_json(
+        next.density.add_gaussian(gaussian, DensityLimits::of(next.config.config().grid)), false);
   });
   return added;
 }
@@ -287,7 +312,9 @@ void Service::delete_gaussian(const std::string& id) {
 json Service::add_event(const json& event) {
   json added;
   impl_->write(false, true, [&](AcceptedState& next) {
-    added = component_to_json(next.density.add_event(event, unix_ms_now()), true);
+    added = component_to_json(
+        next.density.add_event(event, unix_ms_now(), DensityLimits::of(next.config.config().grid)),
+        true);
   });
   return added;
 }
@@ -318,10 +345,9 @@ void Service::reload() {
   json doc;
   const std::string text = read_text(impl_->options.config_path);
   try {
-    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::exception& e) {
-    throw ConfigError(std::vector<ConfigProblem>{
-        {impl_->options.config_path, std::string("malformed JSON: ") + e.what()}});
+    doc = fields::parse(text, impl_->options.config_path, /*comments=*/true);
+  } catch (const fields::FieldError& e) {
+    throw ConfigError(std::vector<ConfigProblem>{{e.field(), e.reason()}});
   }
   AcceptedState file = accepted_from_file(doc, impl_->options.max_cells);
   std::lock_guard w(impl_->write_mutex);

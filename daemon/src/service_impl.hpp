@@ -25,7 +25,7 @@
 namespace ptzcov::daemon {
 
 // The stream's message types ({"type": ...}); see Service::subscribe.
-enum class MessageType { kState, kIteration, kControl, kCamera, kDensity, kConfig };
+enum class MessageType { kState, kIteration, kControl, kCamera, kDensity, kConfig, kLoopError };
 const char* to_string(MessageType type) noexcept;
 
 // A stream message: {"type": type} with `fields` merged in, serialized once for every client.
@@ -36,6 +36,7 @@ enum class Publication {
   kInitial,    // the state before any iteration: installed for readers, not streamed
   kIteration,  // after an iteration: camera status changes, then an "iteration" message
   kControl,    // pause/resume took effect: a "control" message with "paused"
+  kLoopError,  // an iteration failed: a "loop_error" message with the error and the state
 };
 
 // What readers see: immutable once published.
@@ -101,6 +102,9 @@ struct Service::Impl {
   AcceptedState accepted;
   TokenStore tokens;
   bool paused = false;
+  std::string loop_error;  // the last iteration's failure (StateFlags::loop_error)
+  std::int64_t loop_failures = 0;
+  std::string loop_error_since;
   int step_requests = 0;
   bool stopping = false;
   std::int64_t publications = 0;  // the state_revision of the last published state

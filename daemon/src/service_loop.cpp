@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "ptzcov/daemon/log.hpp"
+#include "ptzcov/drivers/printable.hpp"
 #include "service_impl.hpp"
 
 namespace ptzcov::daemon {
@@ -139,6 +140,12 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
       }
       IterationReport report = loop->step();
       last = std::move(report);
+      {
+        std::lock_guard lock(mutex);
+        loop_error.clear();
+        loop_failures = 0;
+        loop_error_since.clear();
+      }
       publish(&*last, loop->config(), loop.get(), Publication::kIteration);
       const LoopConfig& lc = loop->config().loop;
       at_rest = last->converged || last->model_cameras.empty();
@@ -146,8 +153,19 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
                                                   ? std::min(lc.rest_poll_s, lc.retry_min_s)
                                                   : lc.rest_poll_s);
     } catch (const std::exception& e) {
-      // The loop must outlive anything one iteration meets; wait a little and go on.
+      // The loop must outlive anything one iteration meets; say so everywhere a user looks (the
+      // state, the stream, the metrics), wait a little and go on.
       log_error(std::string("iteration failed: ") + e.what());
+      {
+        std::lock_guard lock(mutex);
+        if (loop_failures++ == 0) loop_error_since = utc_timestamp_now();
+        loop_error = drivers::printable(e.what());
+      }
+      {
+        std::lock_guard lock(snapshot_mutex);
+        ++metrics.iteration_failures;
+      }
+      publish(last ? &*last : nullptr, loop->config(), loop.get(), Publication::kLoopError);
       at_rest = true;
       next_due = SteadyClock::now() + seconds(loop->config().loop.rest_poll_s);
     }
@@ -160,6 +178,9 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
   {
     std::lock_guard lock(mutex);
     flags.paused = paused;
+    flags.loop_error = loop_error;
+    flags.loop_failures = loop_failures;
+    flags.loop_error_since = loop_error_since;
     flags.config_revision = accepted.config_revision;
     flags.density_revision = accepted.density_revision;
     flags.state_revision = ++publications;
@@ -191,6 +212,9 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
   }
   if (kind == Publication::kIteration) {
     messages.push_back(stream_message(MessageType::kIteration, {{"state", snap->state}}));
+  } else if (kind == Publication::kLoopError) {
+    messages.push_back(stream_message(
+        MessageType::kLoopError, {{"error", snap->state["loop_error"]}, {"state", snap->state}}));
   } else if (kind == Publication::kControl) {
     messages.push_back(
         stream_message(MessageType::kControl, {{"state", snap->state}, {"paused", flags.paused}}));
@@ -249,6 +273,8 @@ const char* to_string(MessageType type) noexcept {
       return "density";
     case MessageType::kConfig:
       return "config";
+    case MessageType::kLoopError:
+      return "loop_error";
   }
   return "state";
 }

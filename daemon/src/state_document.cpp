@@ -62,6 +62,10 @@ json state_document(const DaemonConfig& config, const IterationReport* report,
   doc["paused"] = flags.paused;
   doc["updated_at"] = utc_timestamp_now();
   doc["iteration_seconds"] = report ? report->seconds : 0.0;
+  doc["loop_error"] = flags.loop_error.empty() ? json(nullptr)
+                                               : json{{"message", flags.loop_error},
+                                                      {"failures", flags.loop_failures},
+                                                      {"since", flags.loop_error_since}};
   doc["config_revision"] = flags.config_revision;
   doc["density_revision"] = flags.density_revision;
   doc["state_revision"] = flags.state_revision;
@@ -87,6 +91,13 @@ json state_document(const DaemonConfig& config, const IterationReport* report,
     c["cell_mass"] = r ? r->cell_mass : 0.0;
     c["last_error"] = r ? r->last_error : std::string{};
     c["io_errors"] = r ? r->io_errors : 0;
+    // The settle rule's state (camera_link.hpp) and the calibration's overreach: why an online
+    // camera may have a last_error.
+    c["settle"] = !r                     ? "normal"
+                  : r->unsettled         ? "unsettled"
+                  : r->move_status_stuck ? "move_status_stuck"
+                                         : "normal";
+    c["range_mismatches"] = r ? r->range_mismatches : std::vector<std::string>{};
     cameras.push_back(std::move(c));
   }
   doc["cameras"] = std::move(cameras);

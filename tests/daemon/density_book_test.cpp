@@ -1,6 +1,8 @@
 // DensityBook: the API's edits of the density, their validation, events and the persisted form.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/daemon/density_book.hpp"
@@ -124,6 +126,52 @@ TEST(DensityBook, PersistedFormRoundTripsAndIdsAreNotReused) {
   EXPECT_EQ(back.add_gaussian(json::parse(R"({"mean": [0,0,0], "sigma": 1, "weight": 1})")).id,
             "g3");
   EXPECT_THROW(DensityBook::from_json(json::parse(R"({"base": 1})")), std::invalid_argument);
+}
+
+// The site bounds what a density may hold, so that every iteration stays finite: a weight of
+// 1e308 used to be accepted and froze the loop. The limits come from the grid.
+TEST(DensityBook, ComponentsBeyondTheSitesLimitsAreRefusedNamingTheField) {
+  const coverage::Grid grid(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, 6, 4),
+                            Eigen::Vector3i(10, 12, 8));
+  const DensityLimits limits = DensityLimits::of(grid);
+  EXPECT_DOUBLE_EQ(limits.min_sigma, 0.25);  // half of 0.5 m, the finest spacing
+  EXPECT_DOUBLE_EQ(limits.max_sigma, 10.0 * std::sqrt(77.0));
+  DensityBook book;
+  book.replace(json::parse(R"({"base": 1, "gaussians": [{"mean": [1,1,1], "sigma": 1,
+                               "weight": 2}]})"),
+               limits);
+  const json before = book.to_json();
+  const auto gaussian = [](double sigma, double weight) {
+    return json{{"mean", {1, 1, 1}}, {"sigma", sigma}, {"weight", weight}};
+  };
+  EXPECT_EQ(field_of([&] { book.add_gaussian(gaussian(1, 1e308), limits); }), "weight (invalid)");
+  EXPECT_EQ(field_of([&] { book.add_gaussian(gaussian(0.1, 1), limits); }), "sigma (invalid)");
+  EXPECT_EQ(field_of([&] { book.add_gaussian(gaussian(1e6, 1), limits); }), "sigma (invalid)");
+  json event = gaussian(1, 1e9);
+  event.erase("mean");
+  event["position"] = {1, 1, 1};
+  event["ttl_s"] = 5;
+  EXPECT_EQ(field_of([&] { book.add_event(event, 0, limits); }), "weight (invalid)");
+  EXPECT_EQ(field_of([&] {
+              book.replace({{"base", 1e300}, {"gaussians", json::array()}}, limits);
+            }),
+            "base (invalid)");
+  EXPECT_EQ(field_of([&] {
+              book.replace({{"gaussians", {gaussian(1, 1), gaussian(1, 2e6)}}}, limits);
+            }),
+            "gaussians[1].weight (invalid)");
+  EXPECT_EQ(book.to_json(), before);
+  EXPECT_EQ(field_of([&] { book.add_gaussian(gaussian(0.25, 1e6), limits); }), "(accepted)");
+  try {
+    book.add_gaussian(gaussian(1, 1e308), limits);
+  } catch (const ServiceError& e) {
+    EXPECT_NE(std::string(e.what()).find("<= 1e+06"), std::string::npos) << e.what();
+  }
+  // A coarser grid (a new configuration, 1 m cells) no longer admits the 0.25 m Gaussian.
+  const DensityLimits coarser = DensityLimits::of(
+      coverage::Grid(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, 6, 4), Eigen::Vector3i(5, 6, 4)));
+  EXPECT_EQ(field_of([&] { book.check(coarser); }), "gaussians[1].sigma (invalid)");
+  EXPECT_EQ(field_of([&] { book.check(limits); }), "(accepted)");
 }
 
 }  // namespace

@@ -2,12 +2,14 @@
 // and loop_responsive() tells a loop that turns from one stuck in a driver call.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <future>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -97,6 +99,11 @@ json fake_camera(const std::string& id, double x) {
   return cam;
 }
 
+std::size_t count_of_type(const std::vector<json>& all, const std::string& type) {
+  return static_cast<std::size_t>(
+      std::count_if(all.begin(), all.end(), [&](const json& j) { return j["type"] == type; }));
+}
+
 // What a subscriber received, by type, for the test thread to wait on.
 class Messages {
  public:
@@ -114,7 +121,8 @@ class Messages {
       if (j["type"] == type) out.push_back(j);
     return out;
   }
-  // Until `done` holds for the messages so far (false after 20 s).
+  // Until `done` holds for the messages so far (false after 20 s); `done` runs under the lock,
+  // so it looks at its argument, never at of_type().
   bool wait(const std::function<bool(const std::vector<json>&)>& done) {
     std::unique_lock lock(m_);
     return cv_.wait_for(lock, 20s, [&] { return done(all_); });
@@ -215,6 +223,83 @@ TEST(ServiceContract, CameraMessagesTellTransitionsNotReconfigurations) {
       rec.wait([&](const auto& all) { return iterations_of_revision(all, revision + 1) >= 3; }));
   EXPECT_EQ(rec.of_type("camera").size(), 2u) << "cameras re-announced by a reconfiguration";
   service.stop();
+}
+
+// The state document says why an online camera has a last_error: here a calibration that asks
+// for zoom the camera does not advertise (the settle rule's state is there too).
+TEST(ServiceContract, StateTellsAnOnlineCamerasStandingProblem) {
+  json doc = site(false);
+  doc["cameras"] = {fake_camera("a", 0.2), fake_camera("b", 4.8)};
+  doc["cameras"][0]["fake"] = {{"ranges", {{"zoom", {0.2, 1.0}}}}, {"initial", {{"zoom", 0.3}}}};
+  doc["loop"]["settle_timeout_s"] = 10.0;  // real time: the fakes take a moment to get there
+  doc["loop"]["stall_timeout_s"] = 30.0;
+  daemon::Service service(doc, {});
+  Messages rec;
+  std::shared_ptr<const std::string> initial;
+  service.subscribe(rec.callback(), initial);
+  service.start();
+  ASSERT_TRUE(rec.wait([&](const auto& all) { return count_of_type(all, "iteration") >= 2; }));
+  service.stop();
+  const json state = service.state();
+  const json& a = state["cameras"][0];
+  const json& b = state["cameras"][1];
+  EXPECT_EQ(a["status"], "online");
+  EXPECT_EQ(a["settle"], "normal");
+  ASSERT_EQ(a["range_mismatches"].size(), 1u) << a;
+  EXPECT_NE(a["range_mismatches"][0].get<std::string>().find("zoom"), std::string::npos) << a;
+  EXPECT_EQ(a["last_error"], a["range_mismatches"][0]) << a;
+  EXPECT_EQ(b["status"], "online");
+  EXPECT_TRUE(b["range_mismatches"].empty()) << b;
+  EXPECT_EQ(b["last_error"], "") << b;
+}
+
+// A driver that throws from read() (a bug; drivers report a Status): the iteration fails.
+class ThrowingCamera final : public drivers::PtzCamera {
+ public:
+  drivers::Status connect(drivers::Deadline) override { return drivers::Status::Ok(); }
+  drivers::Status read(drivers::PtzReading&, drivers::Deadline) override {
+    throw std::runtime_error("driver bug\n<0>forged line");
+  }
+  drivers::Status absolute_move(const drivers::MoveRequest&, drivers::Deadline) override {
+    return drivers::Status::Ok();
+  }
+  drivers::Status stop(drivers::Deadline) override { return drivers::Status::Ok(); }
+  drivers::Status snapshot(std::vector<std::uint8_t>&, drivers::Deadline) override {
+    return drivers::Status::Ok();
+  }
+  const drivers::DeviceInfo& device_info() const override { return info_; }
+  const drivers::PtzRanges& ranges() const override { return ranges_; }
+
+ private:
+  drivers::DeviceInfo info_;
+  drivers::PtzRanges ranges_;
+};
+
+// Whatever makes an iteration fail is visible where users look: the state's loop_error (with
+// how many failed in a row), a "loop_error" stream message, the metrics; not only the log.
+TEST(ServiceContract, AFailingIterationIsVisibleInTheStateTheStreamAndTheMetrics) {
+  daemon::Service::Options options;
+  options.factory = [](const daemon::CameraConfig&) { return std::make_unique<ThrowingCamera>(); };
+  json doc = site(true);
+  doc["loop"]["rest_poll_s"] = 0.05;
+  daemon::Service service(doc, std::move(options));
+  Messages rec;
+  std::shared_ptr<const std::string> initial;
+  service.subscribe(rec.callback(), initial);
+  EXPECT_TRUE(json::parse(*initial)["state"]["loop_error"].is_null());
+  service.start();
+  ASSERT_TRUE(rec.wait([&](const auto& all) { return count_of_type(all, "loop_error") >= 2; }));
+  service.stop();
+  const auto errors = rec.of_type("loop_error");
+  EXPECT_EQ(errors[0]["error"]["failures"], 1);
+  EXPECT_EQ(errors[1]["error"]["failures"], 2);
+  EXPECT_EQ(errors[1]["error"]["since"], errors[0]["error"]["since"]);
+  const std::string message = errors[0]["error"]["message"];
+  EXPECT_EQ(message, "driver bug\\n<0>forged line");  // one line, escaped
+  EXPECT_EQ(errors[1]["state"]["loop_error"], errors[1]["error"]);
+  const json state = service.state();
+  EXPECT_EQ(state["loop_error"]["message"], message);
+  EXPECT_GE(service.metrics().iteration_failures, 2);
 }
 
 // The loop's heartbeat: responsive while it turns (idle, with no camera), not while a driver call

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/coverage/density.hpp"
+#include "ptzcov/daemon/density_limits.hpp"
 
 namespace ptzcov::daemon {
 
@@ -33,14 +34,19 @@ class DensityBook {
   explicit DensityBook(const coverage::Density& density);  // ids g1, g2, ...
 
   // The edits throw ServiceError (invalid naming the field, not_found, conflict) and leave the
-  // book unchanged.
+  // book unchanged; what they add must lie within `limits` (the site's, DensityLimits::of; the
+  // default bounds the weights only).
   // PUT /density: {"base", "gaussians": [{"mean", "sigma", "weight", "id"?}]}; events are kept
   // (an "events" member, as GET returns it, is ignored).
-  void replace(const nlohmann::json& doc);
-  const DensityComponent& add_gaussian(const nlohmann::json& doc);
+  void replace(const nlohmann::json& doc, const DensityLimits& limits = {});
+  const DensityComponent& add_gaussian(const nlohmann::json& doc, const DensityLimits& limits = {});
   void remove_gaussian(const std::string& id);
   // {"position", "sigma", "weight", "ttl_s"}
-  const DensityComponent& add_event(const nlohmann::json& doc, std::int64_t now_ms);
+  const DensityComponent& add_event(const nlohmann::json& doc, std::int64_t now_ms,
+                                    const DensityLimits& limits = {});
+  // Throws ServiceError invalid naming "base", "gaussians[i].sigma", "events[i].weight", ... for
+  // the first component outside `limits` (a new site's, when the configuration changes).
+  void check(const DensityLimits& limits) const;
   // Drops events that ended at or before now; returns whether any did.
   bool expire(std::int64_t now_ms);
   std::optional<std::int64_t> next_expiry_ms() const;

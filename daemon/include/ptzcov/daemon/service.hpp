@@ -32,6 +32,7 @@ struct ServiceMetrics {
   std::int64_t camera_io_errors = 0;    // failed camera calls (reads, moves, connects)
   double last_iteration_seconds = 0.0;  // wall time of the last iteration, settling included
   double compute_seconds_total = 0.0;   // time spent in the coverage core
+  std::int64_t iteration_failures = 0;  // iterations that threw (the loop waits and goes on)
   std::int64_t state_saves = 0;
   std::int64_t state_save_errors = 0;
 };

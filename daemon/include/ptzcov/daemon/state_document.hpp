@@ -18,12 +18,18 @@ struct StateFlags {
   // Counts publications: a client holding states from several paths (stream, GET) keeps the
   // newest; it restarts with the process.
   std::int64_t state_revision = 0;
+  // The last iteration failed (whatever threw): why, how many failed in a row, and since when
+  // (UTC, as updated_at). Empty once an iteration succeeds.
+  std::string loop_error;
+  std::int64_t loop_failures = 0;
+  std::string loop_error_since;
 };
 
 // {"iteration", "H", "converged", "paused", "updated_at", "iteration_seconds",
 //  "config_revision", "density_revision", "state_revision", "cameras": [{"id", "status",
 //  "position", "direction", "half_angle_deg", "native", "target", "cell_mass", "last_error",
-//  "io_errors"}]}.
+//  "io_errors", "settle", "range_mismatches"}], "loop_error": null or {"message", "failures",
+//  "since"}}.
 // Without a report (nothing has run yet) the iteration is 0, H null and cameras "unknown".
 nlohmann::json state_document(const DaemonConfig& config, const IterationReport* report,
                               const StateFlags& flags);
