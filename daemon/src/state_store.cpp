@@ -1,6 +1,7 @@
 #include "ptzcov/daemon/state_store.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,6 +11,9 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
+
+#include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::daemon {
 namespace {
@@ -94,9 +98,9 @@ std::optional<nlohmann::json> decode_state(const std::string& bytes, std::string
     return std::nullopt;
   }
   try {
-    return nlohmann::json::parse(body);
-  } catch (const nlohmann::json::exception& e) {
-    problem = std::string("invalid JSON: ") + e.what();
+    return fields::parse(std::string(body), "state");
+  } catch (const fields::FieldError& e) {
+    problem = "invalid JSON: " + e.reason();
     return std::nullopt;
   }
 }
@@ -108,7 +112,35 @@ StateStore::StateStore(std::filesystem::path dir) : dir_(std::move(dir)) {
   ::chmod(dir_.c_str(), 0700);  // holds camera passwords and token hashes
   if (!std::filesystem::is_directory(dir_, ec))
     throw StoreError(dir_.string() + ": not a directory");
+  const std::filesystem::path lock = dir_ / "lock";
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+  if (lock_fd_ < 0) throw StoreError(lock.string() + ": cannot open: " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char holder[32] = {};
+    const ssize_t n = ::pread(lock_fd_, holder, sizeof holder - 1, 0);
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    if (error == EWOULDBLOCK) {
+      std::string pid(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
+      pid.erase(pid.find_last_not_of("\n ") + 1);
+      throw StoreError(dir_.string() + ": in use by another ptzcovd" +
+                       (pid.empty() ? std::string() : " (pid " + pid + ")") +
+                       "; one state directory serves one daemon");
+    }
+    throw StoreError(lock.string() + ": cannot lock: " + std::strerror(error));
+  }
+  // Who holds it, for the message above (informative only: the flock is the lock).
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(lock_fd_, 0) == 0) (void)!::pwrite(lock_fd_, pid.data(), pid.size(), 0);
 }
+
+StateStore::~StateStore() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+}
+
+StateStore::StateStore(StateStore&& other) noexcept
+    : dir_(std::move(other.dir_)), lock_fd_(std::exchange(other.lock_fd_, -1)) {}
 
 std::filesystem::path StateStore::path_of(std::string_view name) const {
   if (name.empty() || name.size() > 64 ||

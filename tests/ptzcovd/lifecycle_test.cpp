@@ -238,11 +238,14 @@ TEST(PtzcovdLifecycle, Kill9LosesNoAcknowledgedWrite) {
     daemon.process().kill();
   }
   ASSERT_GT(acknowledged.size(), 5u) << "too few writes to test anything";
-  const daemon::StateStore store(dir / "state");
-  for (const char* name : {"config", "density"}) {
-    const auto loaded = store.load(name);
-    EXPECT_TRUE(loaded.doc.has_value()) << name;
-    EXPECT_TRUE(loaded.problem.empty()) << name << ": " << loaded.problem;
+  {
+    // Taking the directory's lock also shows that the killed daemon left none behind.
+    const daemon::StateStore store(dir / "state");
+    for (const char* name : {"config", "density"}) {
+      const auto loaded = store.load(name);
+      EXPECT_TRUE(loaded.doc.has_value()) << name;
+      EXPECT_TRUE(loaded.problem.empty()) << name << ": " << loaded.problem;
+    }
   }
   test::DaemonProcess again(dir, "ptzcovd-again");
   ASSERT_TRUE(again.ready()) << again.process().output();

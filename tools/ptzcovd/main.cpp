@@ -24,6 +24,7 @@
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/service.hpp"
 #include "ptzcov/daemon/state_store.hpp"
+#include "ptzcov/fields/reader.hpp"
 #include "systemd.hpp"
 
 namespace {
@@ -107,9 +108,9 @@ nlohmann::json load_config_or_exit(const std::string& path) {
   }
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(*text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::exception& e) {
-    std::cerr << "ptzcovd: " << path << ": malformed JSON: " << e.what() << "\n";
+    doc = fields::parse(*text, path, /*comments=*/true);
+  } catch (const fields::FieldError& e) {
+    std::cerr << "ptzcovd: " << e.what() << "\n";
     std::exit(2);
   }
   try {

@@ -24,8 +24,16 @@ class StoreError : public std::runtime_error {
 // crash (kill -9, power loss after fsync) never loses an acknowledged save.
 class StateStore {
  public:
-  // Creates `dir` (mode 0700) when missing. Throws StoreError when it cannot.
+  // Creates `dir` (mode 0700) when missing and takes its lock (an exclusive flock on dir/lock,
+  // held until the store is destroyed), so that a second process on the same directory cannot
+  // overwrite what this one acknowledged. Throws StoreError when it cannot, naming the holder's
+  // pid when another process has the lock.
   explicit StateStore(std::filesystem::path dir);
+  ~StateStore();
+  StateStore(StateStore&& other) noexcept;
+  StateStore& operator=(StateStore&&) = delete;
+  StateStore(const StateStore&) = delete;
+  StateStore& operator=(const StateStore&) = delete;
 
   const std::filesystem::path& dir() const noexcept { return dir_; }
 
@@ -44,6 +52,7 @@ class StateStore {
  private:
   std::filesystem::path path_of(std::string_view name) const;
   std::filesystem::path dir_;
+  int lock_fd_ = -1;
 };
 
 // The on-disk form of a document, and its check; exposed for tests.
