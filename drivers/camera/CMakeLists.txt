@@ -2,6 +2,7 @@
 # coordinates and the coverage model's (v, alpha), and the motion model simulated heads share.
 add_library(ptzcov_camera
   src/status.cpp
+  src/move_check.cpp
   src/printable.cpp
   src/calibration.cpp
   src/calibration_json.cpp

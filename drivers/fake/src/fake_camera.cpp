@@ -1,9 +1,12 @@
-// FakeCamera: validation as the ONVIF driver does it, then camsim's motion model in sim time.
+// FakeCamera: the drivers' move check (drivers::check_move), then camsim's motion model in sim
+// time.
 #include "ptzcov/fake/fake_camera.hpp"
 
 #include <atomic>
 #include <cmath>
 #include <memory>
+
+#include "ptzcov/drivers/move_check.hpp"
 
 namespace ptzcov::fake {
 using drivers::Status;
@@ -16,11 +19,6 @@ Status make(StatusCode code, std::string message) {
   s.code = code;
   s.message = std::move(message);
   return s;
-}
-
-bool in_range(double v, const drivers::Range& r) {
-  constexpr double kSlack = 1e-9;  // the ONVIF driver's: values printed back at full precision
-  return v >= r.min - kSlack && v <= r.max + kSlack;
 }
 
 constexpr std::pair<Operation, const char*> kOperations[] = {{Operation::kConnect, "connect"},
@@ -95,27 +93,7 @@ Status FakeCamera::read(drivers::PtzReading& out, drivers::Deadline) {
 Status FakeCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline) {
   std::unique_lock lock(mutex_);
   if (Status s = enter(Operation::kMove, calls_.moves, lock); !s.ok()) return s;
-  struct Axis {
-    const std::optional<double>& value;
-    const drivers::Range& range;
-    const char* name;
-  };
-  const Axis axes[] = {{move.pan, setup_.ranges.pan, "pan"},
-                       {move.tilt, setup_.ranges.tilt, "tilt"},
-                       {move.zoom, setup_.ranges.zoom, "zoom"}};
-  for (const auto& a : axes) {
-    if (!a.value) continue;
-    if (!a.range.present()) {
-      return make(StatusCode::kUnsupported,
-                  std::string("fake move: the camera has no ") + a.name + " axis");
-    }
-    if (!std::isfinite(*a.value) || !in_range(*a.value, a.range)) {
-      return make(StatusCode::kInvalidArgument,
-                  std::string("fake move: ") + a.name + " " + std::to_string(*a.value) +
-                      " is outside the advertised " + std::to_string(a.range.min) + ".." +
-                      std::to_string(a.range.max));
-    }
-  }
+  if (Status s = drivers::check_move(move, setup_.ranges, "fake move"); !s.ok()) return s;
   motion_.move_to(move, now_());
   return Status::Ok();
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "ptzcov/drivers/move_check.hpp"
 #include "ptzcov/onvif/requests.hpp"
 #include "ptzcov/soap/wsse.hpp"
 
@@ -25,11 +26,6 @@ Status make(StatusCode code, std::string message) {
   s.code = code;
   s.message = std::move(message);
   return s;
-}
-
-bool in_range(double v, const drivers::Range& r) {
-  constexpr double kSlack = 1e-9;  // accept values printed back at full precision
-  return v >= r.min - kSlack && v <= r.max + kSlack;
 }
 
 }  // namespace
@@ -211,27 +207,7 @@ Status OnvifCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
 
 Status OnvifCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline deadline) {
   if (Status s = require_ptz(); !s.ok()) return s;
-  struct Axis {
-    const std::optional<double>& value;
-    const drivers::Range& range;
-    const char* name;
-  };
-  const Axis axes[] = {{move.pan, ranges_.pan, "pan"},
-                       {move.tilt, ranges_.tilt, "tilt"},
-                       {move.zoom, ranges_.zoom, "zoom"}};
-  for (const auto& a : axes) {
-    if (!a.value) continue;
-    if (!a.range.present()) {
-      return make(StatusCode::kUnsupported,
-                  std::string("absolute_move: the camera has no ") + a.name + " axis");
-    }
-    if (!std::isfinite(*a.value) || !in_range(*a.value, a.range)) {
-      return make(StatusCode::kInvalidArgument,
-                  std::string("absolute_move: ") + a.name + " " + std::to_string(*a.value) +
-                      " is outside the advertised " + std::to_string(a.range.min) + ".." +
-                      std::to_string(a.range.max));
-    }
-  }
+  if (Status s = drivers::check_move(move, ranges_, "absolute_move"); !s.ok()) return s;
   if (!move.pan && !move.tilt && !move.zoom) return Status::Ok();
   drivers::MoveRequest m = move;
   if (m.pan.has_value() != m.tilt.has_value()) {
