@@ -1,7 +1,9 @@
 #include "ptzcov/daemon/accepted_state.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <stdexcept>
 
 #include "ptzcov/daemon/config.hpp"
 
@@ -57,42 +59,93 @@ AcceptedState restore_accepted(const StateStore& store, const json& file_doc,
   const auto note = [&](LogLevel level, std::string text) {
     report.notes.emplace_back(level, "state: " + std::move(text));
   };
-
-  // One saved document: used when it derives from the same file content and is usable.
-  const auto restore = [&](const char* name, const std::string& source, const std::string& what,
-                           const std::function<std::string(const json&)>& apply) {
-    const auto saved = store.load(name);
-    if (!saved.problem.empty()) note(LogLevel::kWarning, saved.problem);
-    if (!saved.doc) return false;
-    if (!derives_from(*saved.doc, source)) {
-      note(LogLevel::kWarning, "the config file changed (its " + what +
-                                   ") since the API's changes were saved; the file wins");
-      return false;
+  // A saved document read from the directory: bad files are unrestorable state (unless the
+  // previous copy stood in for them), kept aside by the caller.
+  const auto read = [&](const char* name) {
+    StateStore::Loaded saved = store.load(name);
+    if (!saved.problem.empty()) {
+      if (saved.doc) {
+        note(LogLevel::kError,
+             saved.problem + "; restored the previous copy, " + saved.file.filename().string());
+      } else {
+        note(LogLevel::kError, saved.problem);
+        report.unrestorable.push_back(saved.problem);
+      }
     }
+    report.unusable_files.insert(report.unusable_files.end(), saved.bad_files.begin(),
+                                 saved.bad_files.end());
+    return saved;
+  };
+
+  // One part's record: used when it derives from the same file content and is usable.
+  const auto restore = [&](const json* record, const std::filesystem::path& file,
+                           const std::string& source, const std::string& what,
+                           const std::function<std::string(const json&)>& apply) {
+    if (record == nullptr) return false;
     try {
-      note(LogLevel::kInfo, what + " restored (" + apply(*saved.doc) + ")");
+      if (!record->is_object() || !record->contains("source"))
+        throw std::invalid_argument("not a saved record (no \"source\")");
+      if (!derives_from(*record, source)) {
+        note(LogLevel::kWarning, "the config file changed (its " + what +
+                                     ") since the API's changes were saved; the file wins");
+        return false;
+      }
+      note(LogLevel::kInfo, what + " restored (" + apply(*record) + ")");
       return true;
     } catch (const std::exception& e) {
-      note(LogLevel::kError, "the saved " + what + " is unusable, using the file's: " + e.what());
+      const std::string problem =
+          file.string() + ": the saved " + what + " is unusable, using the file's: " + e.what();
+      note(LogLevel::kError, problem);
+      report.unrestorable.push_back(problem);
+      if (std::find(report.unusable_files.begin(), report.unusable_files.end(), file) ==
+          report.unusable_files.end())
+        report.unusable_files.push_back(file);
       return false;
     }
   };
-  report.config_restored =
-      restore(kConfigDocument, a.config_source, "configuration", [&](const json& d) {
-        a.config = ConfigBook(d.at("config"), max_cells);
-        a.config_revision = revision_of(d);
-        return "revision " + std::to_string(a.config_revision);
-      });
-  report.density_restored =
-      restore(kDensityDocument, a.density_source, "density", [&](const json& d) {
-        a.density = DensityBook::from_json(d.at("density"));
-        a.density_revision = revision_of(d);
-        return "revision " + std::to_string(a.density_revision) + ", " +
-               std::to_string(a.density.gaussians().size()) + " Gaussians, " +
-               std::to_string(a.density.events().size()) + " events";
-      });
+  const auto member = [](const std::optional<json>& doc, const char* key) -> const json* {
+    static const json kMissing;  // a document without the part: unusable, not absent
+    if (!doc) return nullptr;
+    const auto it = doc->find(key);
+    return it == doc->end() ? &kMissing : &*it;
+  };
+
+  std::optional<json> config_doc, density_doc;
+  std::filesystem::path config_file, density_file;
+  StateStore::Loaded saved = read(kAcceptedDocument);
+  if (saved.doc || !saved.bad_files.empty()) {
+    config_doc = density_doc = std::move(saved.doc);
+    config_file = density_file = saved.file;
+  } else {
+    // Saved by a version that kept the parts apart.
+    StateStore::Loaded config = read(kLegacyConfigDocument);
+    StateStore::Loaded density = read(kLegacyDensityDocument);
+    if (config.doc) config_doc = json{{"config", std::move(*config.doc)}};
+    if (density.doc) density_doc = json{{"density", std::move(*density.doc)}};
+    config_file = config.file;
+    density_file = density.file;
+  }
+  report.config_restored = restore(member(config_doc, "config"), config_file, a.config_source,
+                                   "configuration", [&](const json& d) {
+                                     a.config = ConfigBook(d.at("config"), max_cells);
+                                     a.config_revision = revision_of(d);
+                                     return "revision " + std::to_string(a.config_revision);
+                                   });
+  report.density_restored = restore(member(density_doc, "density"), density_file, a.density_source,
+                                    "density", [&](const json& d) {
+                                      a.density = DensityBook::from_json(d.at("density"));
+                                      a.density_revision = revision_of(d);
+                                      return "revision " + std::to_string(a.density_revision) +
+                                             ", " + std::to_string(a.density.gaussians().size()) +
+                                             " Gaussians, " +
+                                             std::to_string(a.density.events().size()) + " events";
+                                    });
   a.density.expire(now_ms);
   return a;
+}
+
+json accepted_record(const AcceptedState& s) {
+  return {{"config", config_record(s)}, {"density", density_record(s)}};
 }
 
 json config_record(const AcceptedState& s) {

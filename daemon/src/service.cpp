@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kTokensDoc = "tokens";
+constexpr const char* kLegacyTokensDoc = "tokens";
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -31,13 +31,30 @@ json shown_density(const DensityBook& book) {
   return d;
 }
 
-// The service's state at start: the file's, with what the state directory kept.
+// The service's state at start: the file's, with what the state directory kept. Saved state
+// that cannot be restored refuses the start when `require_restore`; else it is set aside (kept
+// as evidence, out of the way of the next save) and the file's part runs.
 AcceptedState initial_state(const json& config_doc, const std::optional<StateStore>& store,
-                            std::int64_t max_cells) {
-  if (!store) return accepted_from_file(config_doc, max_cells);
+                            const Service::Options& options) {
+  if (!store) return accepted_from_file(config_doc, options.max_cells);
   RestoreReport report;
-  AcceptedState a = restore_accepted(*store, config_doc, max_cells, unix_ms_now(), report);
+  AcceptedState a = restore_accepted(*store, config_doc, options.max_cells, unix_ms_now(), report);
   for (const auto& [level, text] : report.notes) log(level, text);
+  if (options.require_restore && !report.unrestorable.empty()) {
+    std::string reasons;
+    for (const auto& r : report.unrestorable) reasons += "; " + r;
+    throw StoreError("the saved state cannot be restored (" + reasons.substr(2) +
+                     "); nothing was changed. Repair or remove those files, or start without "
+                     "--require-state to run on the config file and keep them aside");
+  }
+  for (const auto& file : report.unusable_files) {
+    try {
+      log_error("state: " + file.string() + " kept aside as " +
+                store->set_aside(file).filename().string());
+    } catch (const StoreError& e) {
+      log_error(std::string("state: ") + e.what());
+    }
+  }
   return a;
 }
 
@@ -55,13 +72,12 @@ AcceptedState Service::Impl::accepted_copy() const {
   return accepted;
 }
 
-void Service::Impl::save_accepted(const AcceptedState& a, bool config, bool density) {
+void Service::Impl::save_accepted(const AcceptedState& a) {
   if (!store) return;
   try {
-    if (config) store->save(kConfigDocument, config_record(a));
-    if (density) store->save(kDensityDocument, density_record(a));
+    store->save(kAcceptedDocument, accepted_record(a));
     std::lock_guard lock(snapshot_mutex);
-    metrics.state_saves += (config ? 1 : 0) + (density ? 1 : 0);
+    ++metrics.state_saves;
   } catch (const StoreError& e) {
     {
       std::lock_guard lock(snapshot_mutex);
@@ -76,7 +92,7 @@ void Service::Impl::save_accepted(const AcceptedState& a, bool config, bool dens
 void Service::Impl::commit(AcceptedState next, bool config_changed, bool density_changed) {
   if (config_changed) ++next.config_revision;
   if (density_changed) ++next.density_revision;
-  save_accepted(next, config_changed, density_changed);
+  save_accepted(next);
   // The stream hears of the change at once; the loop applies it at its next iteration.
   std::vector<std::shared_ptr<const std::string>> messages;
   if (density_changed) {
@@ -100,40 +116,36 @@ void Service::Impl::commit(AcceptedState next, bool config_changed, bool density
 
 Service::Service(json config_doc, Options options) {
   std::optional<StateStore> store = open_store(options.state_dir);
-  AcceptedState initial = initial_state(config_doc, store, options.max_cells);
+  AcceptedState initial = initial_state(config_doc, store, options);
   const ApiConfig api_at_start = parse_config(config_doc, options.max_cells).api;
   impl_ = std::make_unique<Impl>(std::move(options), std::move(store), std::move(initial));
   Impl& s = *impl_;
   s.api_at_start = api_at_start;
-  if (s.store) {
-    const auto token_state = s.store->load(kTokensDoc);
-    if (!token_state.problem.empty()) log_warning("state: " + token_state.problem);
-    if (token_state.doc) {
-      try {
-        s.tokens = TokenStore::from_json(*token_state.doc);
-      } catch (const std::exception& e) {
-        log_error(std::string("state: ") + e.what());
-      }
-    }
-  }
-  // Bootstrap tokens join the kept ones (once each).
-  bool tokens_added = false;
-  for (const auto& e : s.options.tokens.entries())
-    tokens_added = s.tokens.add_hashed(e.role, e.sha256_hex) || tokens_added;
+  s.tokens = std::make_shared<const TokenStore>(std::move(s.options.tokens));
+  s.options.tokens = TokenStore();
   // What runs is saved where it differs from what the directory holds, so that the directory
   // matches what runs; an unchanged state is not rewritten (a daemon with valid state starts on
   // a full disk), and a failed save leaves the daemon running on what it loaded: its writes
   // answer 503 until the disk recovers.
   if (s.store) {
-    const auto differs = [&](std::string_view name, const json& doc) {
-      const auto held = s.store->load(name);
-      return !held.doc || held.from_backup || *held.doc != doc;
-    };
+    // Versions before the token file defined the set kept its hashes here, where a revoked
+    // token survived (and came back from the backup): they go, so nothing can restore them.
     try {
-      if (tokens_added) s.store->save(kTokensDoc, s.tokens.to_json());
-      const bool config = differs(kConfigDocument, config_record(s.accepted));
-      const bool density = differs(kDensityDocument, density_record(s.accepted));
-      if (config || density) s.save_accepted(s.accepted, config, density);
+      if (s.store->remove(kLegacyTokensDoc)) {
+        log_warning(
+            "state: removed tokens.json: the token file (--token-file) alone defines "
+            "the tokens now");
+      }
+    } catch (const StoreError& e) {
+      log_error(std::string("state: ") + e.what());
+    }
+    try {
+      const auto held = s.store->load(kAcceptedDocument);
+      if (!held.doc || held.from_backup || *held.doc != accepted_record(s.accepted))
+        s.save_accepted(s.accepted);
+      // Only once the one document holds both parts: the older two-document form goes.
+      s.store->remove(kLegacyConfigDocument);
+      s.store->remove(kLegacyDensityDocument);
     } catch (const std::exception& e) {
       log_error(std::string("state: not saved at start-up, running on the loaded state: ") +
                 e.what());
@@ -242,11 +254,23 @@ ApiConfig Service::api_config() const {
 }
 
 std::optional<Role> Service::authenticate(std::string_view bearer_token) const {
-  return impl_->tokens.authenticate(bearer_token);
+  std::shared_ptr<const TokenStore> tokens;
+  {
+    std::lock_guard lock(impl_->tokens_mutex);
+    tokens = impl_->tokens;
+  }
+  return tokens->authenticate(bearer_token);
 }
 
 bool Service::has_tokens() const {
-  return !impl_->tokens.empty();
+  std::lock_guard lock(impl_->tokens_mutex);
+  return !impl_->tokens->empty();
+}
+
+void Service::set_tokens(TokenStore tokens) {
+  auto next = std::make_shared<const TokenStore>(std::move(tokens));
+  std::lock_guard lock(impl_->tokens_mutex);
+  impl_->tokens = std::move(next);
 }
 
 // ---- writes ---------------------------------------------------------------------------------

@@ -60,7 +60,7 @@ struct Service::Impl {
   AcceptedState accepted_copy() const;
   // Saves and installs; throws ServiceError kStorage when the state cannot be made durable.
   void commit(AcceptedState next, bool config_changed, bool density_changed);
-  void save_accepted(const AcceptedState& a, bool config, bool density);
+  void save_accepted(const AcceptedState& a);
   // A write: `edit` changes a copy of the accepted state (throwing ServiceError to refuse), which
   // is then committed. One writer at a time.
   template <class Edit>
@@ -100,7 +100,6 @@ struct Service::Impl {
   mutable std::mutex mutex;        // accepted, control flags
   std::condition_variable wake;
   AcceptedState accepted;
-  TokenStore tokens;
   bool paused = false;
   std::string loop_error;  // the last iteration's failure (StateFlags::loop_error)
   std::int64_t loop_failures = 0;
@@ -123,6 +122,10 @@ struct Service::Impl {
   std::atomic<std::int64_t> heartbeat{0};
   std::atomic<double> stall_limit_s{0.0};
   void beat() noexcept;
+
+  // Taken alone, by authentication and by set_tokens(); the set is swapped, never edited.
+  mutable std::mutex tokens_mutex;
+  std::shared_ptr<const TokenStore> tokens;
 
   mutable std::mutex raster_mutex;
   mutable coverage::Engine raster_engine;

@@ -9,6 +9,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -187,38 +188,68 @@ void StateStore::save(std::string_view name, const nlohmann::json& doc) const {
   fsync_dir(dir_);
 }
 
+bool StateStore::remove(std::string_view name) const {
+  const std::filesystem::path target = path_of(name);
+  bool removed = false;
+  for (const auto& p : {target, std::filesystem::path(target.string() + ".prev")}) {
+    if (::unlink(p.c_str()) == 0) {
+      removed = true;
+    } else if (errno != ENOENT) {
+      throw StoreError(errno_text("cannot remove", p));
+    }
+  }
+  if (removed) fsync_dir(dir_);
+  return removed;
+}
+
 StateStore::Loaded StateStore::load(std::string_view name) const {
   const std::filesystem::path target = path_of(name);
-  const auto read = [](const std::filesystem::path& p, std::string& out) {
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream s;
-    s << in.rdbuf();
-    out = s.str();
-    return !in.bad();
-  };
+  const std::filesystem::path prev = target.string() + ".prev";
   Loaded result;
-  std::string bytes;
-  if (read(target, bytes)) {
-    if (auto doc = decode_state(bytes, result.problem)) {
-      result.doc = std::move(doc);
-      return result;
-    }
-    result.problem = target.string() + ": " + result.problem;
-  } else if (std::filesystem::exists(target)) {
-    result.problem = target.string() + ": unreadable";
-  }
-  std::string prev_problem;
-  if (read(target.string() + ".prev", bytes)) {
-    if (auto doc = decode_state(bytes, prev_problem)) {
-      result.doc = std::move(doc);
-      result.from_backup = true;
-      return result;
+  // One candidate: false when it is missing or bad (a bad one is reported).
+  const auto try_file = [&](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::string problem;
+    if (in) {
+      std::ostringstream s;
+      s << in.rdbuf();
+      if (!in.bad()) {
+        if (auto doc = decode_state(s.str(), problem)) {
+          result.doc = std::move(doc);
+          result.file = p;
+          return true;
+        }
+      } else {
+        problem = "unreadable";
+      }
+    } else if (std::filesystem::exists(p)) {
+      problem = "unreadable";
+    } else {
+      return false;
     }
     if (!result.problem.empty()) result.problem += "; ";
-    result.problem += target.string() + ".prev: " + prev_problem;
-  }
+    result.problem += p.string() + ": " + problem;
+    result.bad_files.push_back(p);
+    return false;
+  };
+  if (try_file(target)) return result;
+  result.from_backup = try_file(prev);
   return result;
+}
+
+std::filesystem::path StateStore::set_aside(const std::filesystem::path& file) const {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  std::filesystem::path aside = file.string() + ".unusable-" + stamp;
+  for (int n = 2; std::filesystem::exists(aside); ++n)
+    aside = file.string() + ".unusable-" + stamp + "-" + std::to_string(n);
+  if (::rename(file.c_str(), aside.c_str()) != 0)
+    throw StoreError(errno_text("cannot set aside", file));
+  fsync_dir(dir_);
+  return aside;
 }
 
 }  // namespace ptzcov::daemon

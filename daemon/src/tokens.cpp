@@ -2,8 +2,6 @@
 
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 #include "ptzcov/soap/crypto.hpp"
 
 namespace ptzcov::daemon {
@@ -26,17 +24,6 @@ std::optional<Role> role_from_string(std::string_view name) noexcept {
   if (name == "admin") return Role::kAdmin;
   return std::nullopt;
 }
-
-namespace {
-
-bool is_hex_sha256(const std::string& s) {
-  if (s.size() != 64) return false;
-  for (char c : s)
-    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
-  return true;
-}
-
-}  // namespace
 
 void TokenStore::add(Role role, std::string_view token) {
   if (token.size() < 16 || token.size() > 256) {
@@ -82,14 +69,6 @@ void TokenStore::add_from_text(std::string_view text, std::string_view source_na
   }
 }
 
-bool TokenStore::add_hashed(Role role, const std::string& sha256_hex) {
-  if (!is_hex_sha256(sha256_hex)) throw std::invalid_argument("sha256 must be 64 hex digits");
-  for (const auto& e : entries_)
-    if (e.role == role && e.sha256_hex == sha256_hex) return false;
-  entries_.push_back({role, sha256_hex});
-  return true;
-}
-
 std::optional<Role> TokenStore::authenticate(std::string_view token) const {
   const std::string presented = soap::to_hex(soap::sha256(token));
   std::optional<Role> found;
@@ -99,32 +78,6 @@ std::optional<Role> TokenStore::authenticate(std::string_view token) const {
     if (match && (!found || static_cast<int>(e.role) > static_cast<int>(*found))) found = e.role;
   }
   return found;
-}
-
-nlohmann::json TokenStore::to_json() const {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& e : entries_)
-    list.push_back({{"role", to_string(e.role)}, {"sha256", e.sha256_hex}});
-  return {{"tokens", list}};
-}
-
-TokenStore TokenStore::from_json(const nlohmann::json& doc) {
-  TokenStore store;
-  if (!doc.is_object() || !doc.contains("tokens") || !doc["tokens"].is_array()) {
-    throw std::invalid_argument("tokens: expected {\"tokens\": [...]}");
-  }
-  for (const auto& t : doc["tokens"]) {
-    if (!t.is_object() || !t.contains("role") || !t["role"].is_string() || !t.contains("sha256") ||
-        !t["sha256"].is_string()) {
-      throw std::invalid_argument("tokens: each entry needs \"role\" and \"sha256\" strings");
-    }
-    const auto role = role_from_string(t["role"].get<std::string>());
-    const auto hash = t["sha256"].get<std::string>();
-    if (!role) throw std::invalid_argument("tokens: unknown role " + t["role"].dump());
-    if (!is_hex_sha256(hash)) throw std::invalid_argument("tokens: sha256 must be 64 hex digits");
-    store.entries_.push_back({*role, hash});
-  }
-  return store;
 }
 
 }  // namespace ptzcov::daemon

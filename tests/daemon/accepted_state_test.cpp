@@ -51,8 +51,7 @@ AcceptedState edited_state(const json& file) {
 
 StateStore store_with(const std::string& name, const AcceptedState& s) {
   StateStore store(test::fresh_scratch_dir("accepted_state", name));
-  store.save(daemon::kConfigDocument, daemon::config_record(s));
-  store.save(daemon::kDensityDocument, daemon::density_record(s));
+  store.save(daemon::kAcceptedDocument, daemon::accepted_record(s));
   return store;
 }
 
@@ -108,12 +107,10 @@ TEST(AcceptedState, AnUnusableSavedDocumentFallsBackToTheFileAndSaysSo) {
   const json file = file_doc();
   AcceptedState saved = daemon::accepted_from_file(file, kMaxCells);
   StateStore store(test::fresh_scratch_dir("accepted_state", "unusable"));
-  json record = daemon::config_record(saved);
-  record["config"]["cameras"][0]["position"] = {99, 0, 0};  // valid JSON, invalid config
-  store.save(daemon::kConfigDocument, record);
-  json density = daemon::density_record(saved);
-  density["density"] = "not a density";
-  store.save(daemon::kDensityDocument, density);
+  json record = daemon::accepted_record(saved);
+  record["config"]["config"]["cameras"][0]["position"] = {99, 0, 0};  // valid JSON, bad config
+  record["density"]["density"] = "not a density";
+  store.save(daemon::kAcceptedDocument, record);
   RestoreReport report;
   const AcceptedState s = daemon::restore_accepted(store, file, kMaxCells, kNow, report);
   EXPECT_FALSE(report.config_restored);
@@ -121,6 +118,61 @@ TEST(AcceptedState, AnUnusableSavedDocumentFallsBackToTheFileAndSaysSo) {
   EXPECT_TRUE(noted(report, daemon::LogLevel::kError, "saved configuration is unusable"));
   EXPECT_TRUE(noted(report, daemon::LogLevel::kError, "saved density is unusable"));
   EXPECT_EQ(s.density.gaussians().size(), 1u);
+  // Both reasons count against --require-state; the one file behind them is kept aside once.
+  EXPECT_EQ(report.unrestorable.size(), 2u);
+  ASSERT_EQ(report.unusable_files.size(), 1u);
+  EXPECT_EQ(report.unusable_files[0], store.dir() / "accepted.json");
+}
+
+// Both copies corrupt: nothing can be restored, and both files are named as evidence.
+TEST(AcceptedState, CorruptCopiesAreUnrestorableAndNamed) {
+  const StateStore store = store_with("corrupt", edited_state(file_doc()));
+  std::ofstream(store.dir() / "accepted.json", std::ios::trunc) << "ptzcov-state 1 3 00\n{}\n";
+  std::ofstream(store.dir() / "accepted.json.prev", std::ios::trunc) << "garbage";
+  RestoreReport report;
+  const AcceptedState s = daemon::restore_accepted(store, file_doc(), kMaxCells, kNow, report);
+  EXPECT_FALSE(report.config_restored);
+  EXPECT_FALSE(report.density_restored);
+  EXPECT_EQ(s.config_revision, 1);
+  ASSERT_EQ(report.unrestorable.size(), 1u);
+  EXPECT_NE(report.unrestorable[0].find("accepted.json: "), std::string::npos);
+  EXPECT_NE(report.unrestorable[0].find("accepted.json.prev: "), std::string::npos);
+  EXPECT_EQ(report.unusable_files,
+            (std::vector<std::filesystem::path>{store.dir() / "accepted.json",
+                                                store.dir() / "accepted.json.prev"}));
+}
+
+// A corrupt current copy with a good backup is restored from the backup: not unrestorable, but
+// the bad file is still kept aside (so the next save cannot make it the backup).
+TEST(AcceptedState, ACorruptCurrentCopyIsRestoredFromTheBackup) {
+  const AcceptedState edited = edited_state(file_doc());
+  StateStore store = store_with("backup", edited);
+  AcceptedState later = edited;
+  later.config_revision = 5;
+  store.save(daemon::kAcceptedDocument, daemon::accepted_record(later));
+  std::ofstream(store.dir() / "accepted.json", std::ios::trunc) << "torn";
+  RestoreReport report;
+  const AcceptedState s = daemon::restore_accepted(store, file_doc(), kMaxCells, kNow, report);
+  EXPECT_TRUE(report.config_restored);
+  EXPECT_EQ(s.config_revision, 4);  // the backup holds the version before the last save
+  EXPECT_TRUE(report.unrestorable.empty());
+  EXPECT_EQ(report.unusable_files,
+            (std::vector<std::filesystem::path>{store.dir() / "accepted.json"}));
+  EXPECT_TRUE(noted(report, daemon::LogLevel::kError, "restored the previous copy"));
+}
+
+// State saved by a version that kept the two parts in two documents is still restored.
+TEST(AcceptedState, TheOlderTwoDocumentFormIsRestored) {
+  const AcceptedState edited = edited_state(file_doc());
+  StateStore store(test::fresh_scratch_dir("accepted_state", "legacy"));
+  store.save(daemon::kLegacyConfigDocument, daemon::config_record(edited));
+  store.save(daemon::kLegacyDensityDocument, daemon::density_record(edited));
+  RestoreReport report;
+  const AcceptedState s = daemon::restore_accepted(store, file_doc(), kMaxCells, kNow, report);
+  EXPECT_TRUE(report.config_restored);
+  EXPECT_TRUE(report.density_restored);
+  EXPECT_EQ(s.config_revision, 4);
+  EXPECT_EQ(s.density_revision, 7);
 }
 
 TEST(AcceptedState, ABadFileIsRefusedWhateverTheStateHolds) {

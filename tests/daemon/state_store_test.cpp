@@ -86,6 +86,32 @@ TEST(StateStore, BothCopiesBadMeansNoDocumentAndBothProblems) {
   EXPECT_FALSE(loaded.doc);
   EXPECT_NE(loaded.problem.find("tokens.json:"), std::string::npos) << loaded.problem;
   EXPECT_NE(loaded.problem.find("tokens.json.prev:"), std::string::npos) << loaded.problem;
+  EXPECT_EQ(loaded.bad_files,
+            (std::vector<fs::path>{store.dir() / "tokens.json", store.dir() / "tokens.json.prev"}));
+}
+
+// Set aside, a bad file keeps its bytes under a new name no document uses; removed, a document
+// and its backup are gone.
+TEST(StateStore, SetAsideKeepsTheBytesAndRemoveTakesBothCopies) {
+  StateStore store(fresh_dir("aside"));
+  std::ofstream(store.dir() / "accepted.json", std::ios::trunc) << "garbage";
+  const fs::path first = store.set_aside(store.dir() / "accepted.json");
+  std::ofstream(store.dir() / "accepted.json", std::ios::trunc) << "more garbage";
+  const fs::path second = store.set_aside(store.dir() / "accepted.json");
+  EXPECT_NE(first, second);
+  EXPECT_EQ(first.filename().string().rfind("accepted.json.unusable-2", 0), 0u) << first;
+  EXPECT_EQ(slurp(first), "garbage");
+  EXPECT_EQ(slurp(second), "more garbage");
+  EXPECT_FALSE(fs::exists(store.dir() / "accepted.json"));
+  EXPECT_FALSE(store.load("accepted").doc);
+  EXPECT_THROW(store.set_aside(store.dir() / "accepted.json"), daemon::StoreError);
+
+  store.save("config", {{"v", 1}});
+  store.save("config", {{"v", 2}});
+  EXPECT_TRUE(store.remove("config"));
+  EXPECT_FALSE(fs::exists(store.dir() / "config.json"));
+  EXPECT_FALSE(fs::exists(store.dir() / "config.json.prev"));
+  EXPECT_FALSE(store.remove("config"));
 }
 
 TEST(StateStore, FailedSaveThrowsAndLeavesTheStateAlone) {

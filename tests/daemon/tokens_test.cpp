@@ -1,8 +1,6 @@
 // TokenStore: roles from a token file, hashes only, and authentication.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include "ptzcov/daemon/tokens.hpp"
 
 namespace ptzcov::daemon {
@@ -17,13 +15,10 @@ TEST(Tokens, TokenFileGivesRolesAndKeepsOnlyHashes) {
   EXPECT_EQ(store.authenticate("admin-token-0123456789"), Role::kAdmin);
   EXPECT_FALSE(store.authenticate("admin-token-012345678").has_value());
   EXPECT_FALSE(store.authenticate("").has_value());
-  const std::string kept = store.to_json().dump();
-  EXPECT_EQ(kept.find("view-token"), std::string::npos);
+  for (const auto& e : store.entries()) EXPECT_EQ(e.sha256_hex.find("token"), std::string::npos);
   // SHA-256 of "view-token-0123456789", as `printf %s ... | sha256sum` gives it.
   EXPECT_EQ(store.entries()[0].sha256_hex,
             "1598cef30c1a20fefdb43653c8dec1eee06663819ae903725fdc66de49ae69ba");
-  const TokenStore back = TokenStore::from_json(store.to_json());
-  EXPECT_EQ(back.authenticate("admin-token-0123456789"), Role::kAdmin);
 }
 
 TEST(Tokens, BadLinesNameTheLine) {
@@ -48,8 +43,6 @@ TEST(Tokens, HigherRoleWinsWhenATokenIsListedTwice) {
   store.add(Role::kViewer, "same-token-0123456789");
   store.add(Role::kOperator, "same-token-0123456789");
   EXPECT_EQ(store.authenticate("same-token-0123456789"), Role::kOperator);
-  EXPECT_FALSE(store.add_hashed(Role::kViewer, store.entries()[0].sha256_hex));
-  EXPECT_THROW(store.add_hashed(Role::kViewer, "xyz"), std::invalid_argument);
 }
 
 }  // namespace

@@ -160,5 +160,72 @@ TEST(PtzcovdHardening, ASecondDaemonOnTheSameStateDirectoryChangesNothing) {
       << density;
 }
 
+// A camera's SOAP fault reason used to flow unbounded and raw into last_error, the state, the
+// stream and the log: 200 KB values, and a newline followed by "<0>" forged an emergency line
+// under journald. Camera text is now bounded and escaped, and so is every log line.
+TEST(PtzcovdHardening, ACameraCannotFloodTheStateOrForgeALogLine) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = test::fresh_scratch_dir("ptzcovd", "camera-text");
+  test::write_daemon_files(sim, dir);
+  test::DaemonProcess daemon(dir);
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  ASSERT_TRUE(test::wait_for_state(
+      daemon.port(), [](const json& s) { return s["iteration"].get<int>() >= 1; }, 30s));
+  test::StreamClient stream(daemon.port());
+  ASSERT_TRUE(stream.connected());
+
+  const std::string reason = "device busy\n<0>forged emergency\r\n" + std::string(200000, 'A');
+  const json fault = {{"soap_fault",
+                       {{"code", "Receiver"},
+                        {"subcode", "ter:Action"},
+                        {"reason", reason},
+                        {"operations", {"GetStatus"}}}}};
+  ASSERT_EQ(test::http(sim.port_base(), "POST", "/camsim/fault", fault.dump()).status, 200);
+  const auto faulty = test::wait_for_state(
+      daemon.port(),
+      [](const json& s) {
+        for (const auto& c : s["cameras"])
+          if (c["id"] == "cam1" &&
+              c["last_error"].get<std::string>().find("device busy") != std::string::npos)
+            return true;
+        return false;
+      },
+      30s);
+  ASSERT_TRUE(faulty) << daemon.process().output().substr(0, 4000);
+  for (const auto& c : (*faulty)["cameras"]) {
+    const std::string error = c["last_error"];
+    EXPECT_LE(error.size(), 600u) << c["id"];
+    EXPECT_EQ(error.find_first_of("\r\n"), std::string::npos) << error.substr(0, 200);
+    if (c["id"] == "cam1") {
+      EXPECT_NE(error.find("\\n<0>forged"), std::string::npos) << error;
+    }
+  }
+  // The stream's camera message carries the same bounded text.
+  bool heard = false;
+  for (int i = 0; i < 200 && !heard; ++i) {
+    const auto m = stream.next(5s);
+    if (!m) break;
+    if ((*m)["type"] == "camera" && (*m)["id"] == "cam1") {
+      heard = true;
+      EXPECT_LE((*m)["error"].get<std::string>().size(), 600u);
+    }
+  }
+  EXPECT_TRUE(heard);
+  // The daemon's stderr: no line begins with a journald priority, none is 200 KB long.
+  const std::string log = daemon.process().output();
+  std::size_t longest = 0;
+  for (std::size_t at = 0; at < log.size();) {
+    const std::size_t eol = std::min(log.find('\n', at), log.size());
+    const std::string_view line(log.data() + at, eol - at);
+    EXPECT_FALSE(line.starts_with("<0>")) << line.substr(0, 200);
+    EXPECT_FALSE(line.starts_with("forged")) << line.substr(0, 200);
+    longest = std::max(longest, line.size());
+    at = eol + 1;
+  }
+  EXPECT_LE(longest, std::size_t{17000});
+  EXPECT_TRUE(daemon.process().running());
+}
+
 }  // namespace
 }  // namespace ptzcov

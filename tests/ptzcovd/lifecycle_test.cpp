@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "daemon_client.hpp"
+#include "ptzcov/daemon/accepted_state.hpp"
 #include "ptzcov/daemon/state_store.hpp"
 
 namespace ptzcov {
@@ -241,11 +242,10 @@ TEST(PtzcovdLifecycle, Kill9LosesNoAcknowledgedWrite) {
   {
     // Taking the directory's lock also shows that the killed daemon left none behind.
     const daemon::StateStore store(dir / "state");
-    for (const char* name : {"config", "density"}) {
-      const auto loaded = store.load(name);
-      EXPECT_TRUE(loaded.doc.has_value()) << name;
-      EXPECT_TRUE(loaded.problem.empty()) << name << ": " << loaded.problem;
-    }
+    const auto loaded = store.load(daemon::kAcceptedDocument);
+    EXPECT_TRUE(loaded.doc.has_value());
+    EXPECT_TRUE(loaded.problem.empty()) << loaded.problem;
+    EXPECT_FALSE(loaded.from_backup);
   }
   test::DaemonProcess again(dir, "ptzcovd-again");
   ASSERT_TRUE(again.ready()) << again.process().output();

@@ -133,6 +133,33 @@ std::string status_line(const daemon::ServiceMetrics& m) {
                         : "moving");
 }
 
+// The token file's whole set; throws std::runtime_error naming the file (and line).
+daemon::TokenStore read_token_file(const std::string& path) {
+  const auto text = read_file(path);
+  if (!text) throw std::runtime_error(path + ": cannot read the token file");
+  daemon::TokenStore tokens;
+  try {
+    tokens.add_from_text(*text, path);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  return tokens;
+}
+
+// SIGHUP: the file's set replaces the running one, so that a token taken out of it is refused;
+// a file that cannot be read or parsed is refused whole and the running set stays.
+void reload_tokens(daemon::Service& service, const std::string& path) {
+  if (path.empty()) return;
+  try {
+    daemon::TokenStore tokens = read_token_file(path);
+    const std::size_t count = tokens.entries().size();
+    service.set_tokens(std::move(tokens));
+    log_info("reload: " + std::to_string(count) + " API tokens from " + path);
+  } catch (const std::runtime_error& e) {
+    log_error(std::string("reload: ") + e.what() + "; the running tokens are kept");
+  }
+}
+
 int run(const daemon_cli::DaemonOptions& o) {
   nlohmann::json doc = load_config_or_exit(o.config_path);
   if (o.check_only) {
@@ -144,15 +171,11 @@ int run(const daemon_cli::DaemonOptions& o) {
   daemon::Service::Options so;
   so.config_path = o.config_path;
   so.state_dir = o.state_dir;
+  so.require_restore = o.require_state;
   if (!o.token_file.empty()) {
-    const auto text = read_file(o.token_file);
-    if (!text) {
-      std::cerr << "ptzcovd: " << o.token_file << ": cannot read the token file\n";
-      return 2;
-    }
     try {
-      so.tokens.add_from_text(*text, o.token_file);
-    } catch (const std::invalid_argument& e) {
+      so.tokens = read_token_file(o.token_file);
+    } catch (const std::runtime_error& e) {
       std::cerr << "ptzcovd: " << e.what() << "\n";
       return 2;
     }
@@ -171,7 +194,7 @@ int run(const daemon_cli::DaemonOptions& o) {
   if (!service->has_tokens()) {
     log_warning(
         "no API tokens: every request but /health and the dashboard's files gets 401 "
-        "(start once with --token-file)");
+        "(start with --token-file)");
   }
   api::ServerOptions server_options = api::options_from(service->api_config());
   if (o.listen_host) server_options.host = *o.listen_host;
@@ -213,6 +236,7 @@ int run(const daemon_cli::DaemonOptions& o) {
       } catch (const std::exception& e) {
         log_error(std::string("reload failed: ") + e.what());
       }
+      reload_tokens(*service, o.token_file);
       daemon_cli::notify_ready(status_line(service->metrics()));
     }
     // The watchdog is fed only while the loop proves progress: a hung loop (a driver call that

@@ -9,7 +9,7 @@ namespace ptzcov::daemon_cli {
 
 const char* const kUsage =
     "usage: ptzcovd --config FILE [--state-dir DIR] [--listen HOST:PORT] [--token-file FILE]\n"
-    "               [--web-root DIR]\n"
+    "               [--web-root DIR] [--require-state]\n"
     "       ptzcovd --check-config FILE\n"
     "\n"
     "Runs the PTZ coverage service in the foreground (systemd supervises it).\n"
@@ -17,11 +17,15 @@ const char* const kUsage =
     "  --state-dir DIR     where accepted API changes persist (default: $STATE_DIRECTORY,\n"
     "                      else /var/lib/ptzcov)\n"
     "  --listen HOST:PORT  the API's address, overriding the config (port 0: any free port)\n"
-    "  --token-file FILE   lines \"ROLE TOKEN\" (viewer, operator, admin) added to the kept "
-    "tokens\n"
+    "  --token-file FILE   the API's tokens, lines \"ROLE TOKEN\" (viewer, operator, admin):\n"
+    "                      exactly these authenticate (nothing else is kept); SIGHUP re-reads it\n"
     "  --web-root DIR      the dashboard's files, overriding the config\n"
+    "  --require-state     refuse to start (exit 1, nothing changed) when saved state exists but\n"
+    "                      cannot be restored; without it such files are kept aside as\n"
+    "                      FILE.unusable-TIME and the config file's part runs\n"
     "  --check-config FILE validate and exit: 0, or 2 with every problem listed by field\n"
-    "Signals: SIGHUP reloads the config file; SIGTERM and SIGINT stop cleanly.\n";
+    "Signals: SIGHUP reloads the config file and the token file; SIGTERM and SIGINT stop\n"
+    "cleanly.\n";
 
 namespace {
 
@@ -55,7 +59,7 @@ std::pair<std::string, int> parse_listen(const std::string& text) {
 DaemonOptions parse_options(cli::Args args) {
   const cli::ArgReader r(
       args, {"--config", "--state-dir", "--listen", "--token-file", "--web-root", "--check-config"},
-      {"--help", "--version"});
+      {"--help", "--version", "--require-state"});
   DaemonOptions o;
   o.help = r.has("--help");
   o.version = r.has("--version");
@@ -87,6 +91,7 @@ DaemonOptions parse_options(cli::Args args) {
   o.config_path = *config;
   o.token_file = r.value("--token-file").value_or("");
   o.web_root = r.value("--web-root").value_or("");
+  o.require_state = r.has("--require-state");
   return o;
 }
 

@@ -14,8 +14,9 @@ struct DaemonOptions {
   std::optional<std::string> listen_host;
   std::optional<int> listen_port;
   std::string token_file;
-  std::string web_root;     // overrides the config's api.web_root
-  bool check_only = false;  // --check-config FILE
+  std::string web_root;        // overrides the config's api.web_root
+  bool require_state = false;  // refuse to start on saved state that cannot be restored
+  bool check_only = false;     // --check-config FILE
   bool help = false;
   bool version = false;
 };

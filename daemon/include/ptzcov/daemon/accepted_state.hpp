@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,9 +28,13 @@ struct AcceptedState {
   std::int64_t density_revision = 1;
 };
 
-// The names of the documents in the state directory.
-inline constexpr const char* kConfigDocument = "config";
-inline constexpr const char* kDensityDocument = "density";
+// The document in the state directory: both parts in one, so that one accepted change (a
+// PUT /config with a density, say) is one atomic save, never half on disk.
+inline constexpr const char* kAcceptedDocument = "accepted";
+// Where versions before it kept the two parts apart: read when there is no "accepted" document,
+// removed once it is saved.
+inline constexpr const char* kLegacyConfigDocument = "config";
+inline constexpr const char* kLegacyDensityDocument = "density";
 
 // The file's own state (revision 1; its Gaussians as g1, g2, ...). Throws ConfigError.
 AcceptedState accepted_from_file(const nlohmann::json& file_doc, std::int64_t max_cells);
@@ -39,6 +44,12 @@ struct RestoreReport {
   std::vector<std::pair<LogLevel, std::string>> notes;
   bool config_restored = false;
   bool density_restored = false;
+  // Saved state that exists but could not be used (corrupt, or content this version refuses),
+  // each reason naming the file; empty when everything found was restored or deliberately
+  // superseded by an edited config file.
+  std::vector<std::string> unrestorable;
+  // The files behind `unrestorable`, to be kept aside as evidence (StateStore::set_aside).
+  std::vector<std::filesystem::path> unusable_files;
 };
 
 // The file's state, with the state directory's accepted changes in place of its parts when they
@@ -48,7 +59,9 @@ struct RestoreReport {
 AcceptedState restore_accepted(const StateStore& store, const nlohmann::json& file_doc,
                                std::int64_t max_cells, std::int64_t now_ms, RestoreReport& report);
 
-// The persisted documents: {"source", "revision", "config"} and {"source", "revision", "density"}.
+// The persisted document: {"config": {"source", "revision", "config"},
+//                          "density": {"source", "revision", "density"}}.
+nlohmann::json accepted_record(const AcceptedState& state);
 nlohmann::json config_record(const AcceptedState& state);
 nlohmann::json density_record(const AcceptedState& state);
 

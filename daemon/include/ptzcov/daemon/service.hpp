@@ -45,8 +45,13 @@ class Service {
     CameraFactory factory = make_camera;
     coverage::EngineOptions engine;
     std::int64_t max_cells = coverage::Grid::kDefaultMaxCells;
-    // Bootstrap tokens (--token-file): added to those the state directory keeps, and kept.
+    // The tokens that authenticate (--token-file): exactly these, none kept elsewhere, so that a
+    // token taken out of the file is refused once set_tokens() or a restart has the new set.
     TokenStore tokens;
+    // Saved state that exists but cannot be restored (corrupt current and backup copies, content
+    // this version refuses) makes the constructor throw StoreError, changing nothing; without
+    // it such files are set aside and the config file's part runs.
+    bool require_restore = false;
   };
 
   // `config_doc` is the document `config` was parsed from (kept to answer GET /config). When
@@ -93,6 +98,9 @@ class Service {
   ApiConfig api_config() const;  // as accepted at start (listener changes apply at restart)
   std::optional<Role> authenticate(std::string_view bearer_token) const;
   bool has_tokens() const;
+  // SIGHUP: the token file's new set replaces the running one; a token no longer in it is
+  // refused from the next request on (a stream already open stays open).
+  void set_tokens(TokenStore tokens);
 
   // ---- writes: validated, persisted, then applied by the loop at its next iteration --------
   // Each throws ServiceError (naming the field) and changes nothing when the request is bad,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -41,13 +42,23 @@ class StateStore {
   // and leaves the previous state untouched on any failure. `name` is [a-z0-9_-]+.
   void save(std::string_view name, const nlohmann::json& doc) const;
 
+  // Deletes the document and its previous copy; returns whether there was any. Throws
+  // StoreError when a file stays.
+  bool remove(std::string_view name) const;
+
   struct Loaded {
-    std::optional<nlohmann::json> doc;  // empty: no document (first start) or none valid
-    bool from_backup = false;           // the current file was bad; .prev was used
-    std::string problem;                // what was wrong with the current file, if anything
+    std::optional<nlohmann::json> doc;             // empty: no document (first start) or none valid
+    std::filesystem::path file;                    // the one `doc` was read from
+    bool from_backup = false;                      // the current file was bad; .prev was used
+    std::string problem;                           // what was wrong with each bad file, naming it
+    std::vector<std::filesystem::path> bad_files;  // present but unreadable or corrupt
   };
   // Never throws for a missing, truncated or corrupt file: that is reported in the result.
   Loaded load(std::string_view name) const;
+
+  // Renames a file of the directory out of every document's way, to <file>.unusable-<UTC time>
+  // (kept as evidence of what went wrong); returns the new path. Throws StoreError.
+  std::filesystem::path set_aside(const std::filesystem::path& file) const;
 
  private:
   std::filesystem::path path_of(std::string_view name) const;

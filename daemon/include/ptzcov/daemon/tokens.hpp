@@ -6,8 +6,6 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
 namespace ptzcov::daemon {
 
 // Ordered: a role may do everything the roles below it may.
@@ -27,9 +25,6 @@ class TokenStore {
   // ASCII characters without spaces; throws std::invalid_argument otherwise.
   void add(Role role, std::string_view token);
 
-  // Adds an already hashed token unless the same one is there; returns whether it was added.
-  bool add_hashed(Role role, const std::string& sha256_hex);
-
   // Lines "ROLE TOKEN"; blank lines and lines starting with '#' are skipped. Throws
   // std::invalid_argument naming the line on anything else.
   void add_from_text(std::string_view text, std::string_view source_name);
@@ -40,10 +35,6 @@ class TokenStore {
 
   bool empty() const noexcept { return entries_.empty(); }
   const std::vector<Entry>& entries() const noexcept { return entries_; }
-
-  // {"tokens": [{"role", "sha256"}]}: what the state directory keeps.
-  nlohmann::json to_json() const;
-  static TokenStore from_json(const nlohmann::json& doc);  // throws std::invalid_argument
 
  private:
   std::vector<Entry> entries_;
