@@ -25,6 +25,11 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+// What a density may hold on the site the state runs.
+DensityLimits site_limits(const AcceptedState& a) {
+  return DensityLimits::of(a.config.config().grid);
+}
+
 json shown_density(const DensityBook& book) {
   json d = book.to_json();
   d.erase("next_id");
@@ -281,7 +286,7 @@ json Service::put_config(const json& doc) {
   impl_->write(true, density != doc.end(), [&](AcceptedState& next) {
     next.config.replace(doc);
     // The density kept (or the one given) must suit the new site too.
-    const DensityLimits limits = DensityLimits::of(next.config.config().grid);
+    const DensityLimits limits = site_limits(next);
     try {
       if (density == doc.end()) {
         next.density.check(limits);
@@ -314,17 +319,15 @@ void Service::delete_camera(const std::string& id) {
 }
 
 json Service::put_density(const json& doc) {
-  impl_->write(false, true, [&](AcceptedState& next) {
-    next.density.replace(doc, DensityLimits::of(next.config.config().grid));
-  });
+  impl_->write(false, true,
+               [&](AcceptedState& next) { next.density.replace(doc, site_limits(next)); });
   return density();
 }
 
 json Service::add_gaussian(const json& gaussian) {
   json added;
   impl_->write(false, true, [&](AcceptedState& next) {
-    added = component_to_json(
-        next.density.add_gaussian(gaussian, DensityLimits::of(next.config.config().grid)), false);
+    added = component_to_json(next.density.add_gaussian(gaussian, site_limits(next)), false);
   });
   return added;
 }
@@ -336,9 +339,8 @@ void Service::delete_gaussian(const std::string& id) {
 json Service::add_event(const json& event) {
   json added;
   impl_->write(false, true, [&](AcceptedState& next) {
-    added = component_to_json(
-        next.density.add_event(event, unix_ms_now(), DensityLimits::of(next.config.config().grid)),
-        true);
+    added =
+        component_to_json(next.density.add_event(event, unix_ms_now(), site_limits(next)), true);
   });
   return added;
 }
