@@ -32,6 +32,13 @@ fs::path write_daemon_files(const CamsimProcess& sim, const fs::path& dir,
   return config;
 }
 
+std::map<std::string, std::string> state_files(const fs::path& state_dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(state_dir))
+    if (e.path().filename() != "lock") files[e.path().filename().string()] = slurp(e.path());
+  return files;
+}
+
 DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name) {
   static int counter = 0;
   const fs::path log = dir / (log_name + "-" + std::to_string(counter++) + ".log");

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,6 +24,10 @@ inline const std::string kViewerToken = "viewer-token-for-tests-0001";
 // `dir`; returns the config's path.
 std::filesystem::path write_daemon_files(const CamsimProcess& sim, const std::filesystem::path& dir,
                                          const nlohmann::json& loop_overrides = {});
+
+// Every file of a state directory but its lock, name -> bytes: what a test compares to show that
+// something changed nothing.
+std::map<std::string, std::string> state_files(const std::filesystem::path& state_dir);
 
 class DaemonProcess {
  public:

@@ -116,13 +116,6 @@ TEST(PtzcovdHardening, ADensityNoIterationCanComputeIsRefused) {
       << daemon.process().output();
 }
 
-std::map<std::string, std::string> state_files(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename() != "lock") files[e.path().filename().string()] = test::slurp(e.path());
-  return files;
-}
-
 // A second ptzcovd on the same state directory used to rewrite the state from its own config
 // file before failing to bind; now it finds the directory locked and exits at once, naming the
 // holder, and the first one's acknowledged edit is untouched.
@@ -139,7 +132,7 @@ TEST(PtzcovdHardening, ASecondDaemonOnTheSameStateDirectoryChangesNothing) {
                        test::kOperatorToken)
                 .status,
             201);
-  const auto before = state_files(dir / "state");
+  const auto before = test::state_files(dir / "state");
   test::ChildProcess second({PTZCOVD_BIN, "--config", (dir / "config.json").string(), "--state-dir",
                              (dir / "state").string(), "--listen", "127.0.0.1:0", "--token-file",
                              (dir / "tokens.txt").string()},
@@ -152,7 +145,7 @@ TEST(PtzcovdHardening, ASecondDaemonOnTheSameStateDirectoryChangesNothing) {
             std::string::npos)
       << second.output();
   EXPECT_EQ(second.output().find("listening on"), std::string::npos) << second.output();
-  EXPECT_EQ(state_files(dir / "state"), before);
+  EXPECT_EQ(test::state_files(dir / "state"), before);
   EXPECT_TRUE(first.process().running());
   const json density = test::http(first.port(), "GET", "/api/v1/density").json();
   const auto& gs = density["gaussians"];
