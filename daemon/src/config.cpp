@@ -90,6 +90,8 @@ ApiConfig parse_api(fields::Object j, Problems& problems) {
   j.read_integer("max_body_bytes", a.max_body_bytes, -kAnyInt, kAnyInt);
   j.read_integer("max_header_bytes", a.max_header_bytes, -kAnyInt, kAnyInt);
   j.read_integer("max_connections", a.max_connections, -kAnyInt, kAnyInt);
+  j.read_integer("max_connections_per_peer", a.max_connections_per_peer, -kAnyInt, kAnyInt);
+  j.read_positive("header_timeout_s", a.header_timeout_s);
   j.read_positive("idle_timeout_s", a.idle_timeout_s);
   j.read_string("web_root", a.web_root);
   if (j.has("tls")) {
@@ -195,6 +197,10 @@ std::vector<ConfigProblem> ApiConfig::problems() const {
     out.push_back({"api.max_header_bytes", range(kMinHeaderBytes, kMaxHeaderBytes)});
   if (outside(max_connections, 1, kMaxConnections))
     out.push_back({"api.max_connections", range(1, kMaxConnections)});
+  if (outside(max_connections_per_peer, 1, kMaxConnections))
+    out.push_back({"api.max_connections_per_peer", range(1, kMaxConnections)});
+  if (!(header_timeout_s > 0.0) || !std::isfinite(header_timeout_s))
+    out.push_back({"api.header_timeout_s", "expected a finite number > 0"});
   if (!(idle_timeout_s > 0.0) || !std::isfinite(idle_timeout_s))
     out.push_back({"api.idle_timeout_s", "expected a finite number > 0"});
   if (tls_certificate.empty() != tls_key.empty())

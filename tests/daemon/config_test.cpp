@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -182,6 +183,41 @@ TEST(Config, ApiBoundsAreTheOptionsOwn) {
   std::vector<std::string> fields;
   for (const auto& p : api.problems()) fields.push_back(p.field);
   EXPECT_EQ(fields, (std::vector<std::string>{"api.max_body_bytes", "api.tls", "api.tls.key"}));
+}
+
+// The connection-exhaustion settings are checked like the others: each refused value names its
+// field and the reason, and good values are taken.
+TEST(Config, PerPeerLimitAndHeadDeadlineAreCheckedByField) {
+  const auto problems_of = [](const json& api) {
+    json c = valid();
+    c["api"] = api;
+    try {
+      daemon::parse_config(c);
+    } catch (const daemon::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(problems_of({{"max_connections_per_peer", 0}}),
+            "api.max_connections_per_peer: expected an integer in [1, 100000]");
+  EXPECT_EQ(
+      problems_of({{"max_connections_per_peer", 2.5}}).rfind("api.max_connections_per_peer: ", 0),
+      0u);
+  EXPECT_EQ(problems_of({{"header_timeout_s", -1}}), "api.header_timeout_s: must be > 0");
+  EXPECT_EQ(problems_of({{"header_timeout_s", "soon"}}).rfind("api.header_timeout_s: ", 0), 0u);
+
+  json c = valid();
+  c["api"] = {{"max_connections_per_peer", 8}, {"header_timeout_s", 1.5}};
+  const auto parsed = daemon::parse_config(c);
+  EXPECT_EQ(parsed.api.max_connections_per_peer, 8);
+  EXPECT_EQ(parsed.api.header_timeout_s, 1.5);
+  const daemon::ApiConfig defaults;
+  EXPECT_EQ(defaults.max_connections_per_peer, 32);
+  EXPECT_EQ(defaults.header_timeout_s, 5.0);
+  daemon::ApiConfig bad;
+  bad.header_timeout_s = std::numeric_limits<double>::infinity();
+  ASSERT_EQ(bad.problems().size(), 1u);
+  EXPECT_EQ(bad.problems()[0].field, "api.header_timeout_s");
 }
 
 TEST(Config, TwoDimensionalEnvironmentIsRejected) {

@@ -62,7 +62,13 @@ struct ApiConfig {
   std::int64_t max_body_bytes = 1 << 20;     // larger bodies: 413
   std::int64_t max_header_bytes = 16 << 10;  // larger request heads: 431
   int max_connections = 256;                 // beyond it new connections are refused at once
-  double idle_timeout_s = 30.0;  // a connection idle (or trickling a request) this long is closed
+  // Beyond it a peer's new connections are refused at once (IPv6: per /64), so that one peer
+  // cannot take every slot of max_connections; raise it behind a reverse proxy.
+  int max_connections_per_peer = 32;
+  // The request head (and the wait for it) must arrive within this; short, because a peer that
+  // has not yet sent a head holds a slot without having shown a token.
+  double header_timeout_s = 5.0;
+  double idle_timeout_s = 30.0;  // the body after the head; a WebSocket's silent peer
   std::string tls_certificate;   // PEM paths; both or neither
   std::string tls_key;
   std::string web_root;  // the dashboard's files; empty: the installed default
