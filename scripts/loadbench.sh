@@ -26,7 +26,7 @@ trap cleanup EXIT
 camsim=$!
 for _ in $(seq 100); do grep -q "camsim: ready" "$tmp/camsim.log" && break; sleep 0.1; done
 "$build/tools/ptzcov/ptzcov" camsim "$root/config/demo-scene.json" --port-base $base --print-config |
-  /usr/bin/python3 -c 'import json, sys; d = json.load(sys.stdin); d["loop"] = {"rest_poll_s": 0.05}; print(json.dumps(d))' > "$tmp/config.json"
+  /usr/bin/python3 -c 'import json, sys; d = json.load(sys.stdin); d["loop"] = {"rest_poll_s": 0.05}; d["api"] = {"max_connections_per_peer": 256}; print(json.dumps(d))' > "$tmp/config.json"
 token=$(head -c 18 /dev/urandom | base64 | tr '+/' '-_')
 echo "viewer $token" > "$tmp/tokens.txt"
 "$build/tools/ptzcovd/ptzcovd" --config "$tmp/config.json" --state-dir "$tmp/state" \

@@ -3,6 +3,7 @@
 #include <strings.h>
 
 #include "errors.hpp"
+#include "ptzcov/api/routes.hpp"
 #include "ptzcov/daemon/service.hpp"
 #include "url.hpp"
 
@@ -24,7 +25,37 @@ Response unauthorized(std::string_view message, bool invalid_token) {
   return r;
 }
 
+// The router's rule: a {parameter} is one non-empty segment after decoding.
+bool matches(std::string_view pattern, const std::vector<std::string_view>& path) {
+  const auto segments = split_path(pattern);
+  if (segments.size() != path.size()) return false;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const auto p = segments[i];
+    if (p.size() > 2 && p.front() == '{' && p.back() == '}') {
+      const auto decoded = percent_decode(path[i]);
+      if (!decoded || decoded->empty()) return false;
+    } else if (p != path[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+std::optional<Response> refuse_before_body(const daemon::Service& service, std::string_view method,
+                                           std::string_view target,
+                                           std::string_view authorization) {
+  const auto path = split_path(split_target(target).path);
+  for (const auto& route : route_table()) {
+    if (route.method != method || !matches(route.path, path)) continue;
+    if (!route.role) return std::nullopt;
+    auto refusal = authorize(service, bearer_token(authorization), *route.role);
+    if (refusal) refusal->route = route.path;
+    return refusal;
+  }
+  return std::nullopt;
+}
 
 std::optional<std::string> bearer_token(std::string_view authorization) {
   authorization = trim(authorization);

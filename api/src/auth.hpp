@@ -29,6 +29,13 @@ std::optional<std::string> bearer_token(std::string_view authorization);
 std::optional<Response> authorize(const daemon::Service& service,
                                   const std::optional<std::string>& token, daemon::Role required);
 
+// For a request whose body has not been read yet: the refusal authorize() gives when the route
+// of `method` and `target` needs a role the token of `authorization` lacks (its route label
+// set), so that the body need not be read at all; nothing when the route is unknown, needs no
+// token, or the token may use it (the router then decides as usual).
+std::optional<Response> refuse_before_body(const daemon::Service& service, std::string_view method,
+                                           std::string_view target, std::string_view authorization);
+
 struct StreamCredentials {
   std::optional<std::string> token;
   std::string protocol;  // what to answer in Sec-WebSocket-Protocol; empty: send none

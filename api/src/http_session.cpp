@@ -1,6 +1,8 @@
 // One class template serves http:// and https:// (the TLS variant adds the handshake and the
-// TLS shutdown). Deadlines: the whole request (head and body) must arrive within idle_timeout_s
-// of the previous response (slowloris), a response must be taken within write_timeout().
+// TLS shutdown). Deadlines: a request head must arrive within header_timeout_s of the
+// connection (or of the previous response), its body within idle_timeout_s of the head
+// (slowloris: trickling extends neither), a response must be taken within write_timeout(). A
+// body the head's token may not send is refused unread.
 #include "http_session.hpp"
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include "errors.hpp"
 #include "ptzcov/api/routes.hpp"
 #include "ptzcov/daemon/log.hpp"
+#include "static_files.hpp"
 #include "url.hpp"
 #include "websocket_session.hpp"
 
@@ -56,7 +59,7 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
   void run() {
     if (!state_->sessions.add(this->shared_from_this())) return;
     if constexpr (kTls) {
-      lowest().expires_after(state_->idle_timeout());
+      lowest().expires_after(state_->header_timeout());
       stream_.async_handshake(
           asio::ssl::stream_base::server,
           beast::bind_front_handler(&HttpSession::on_handshake, this->shared_from_this()));
@@ -89,7 +92,7 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
         state_->options.max_header_bytes, 256, std::numeric_limits<std::uint32_t>::max())));
     parser_->body_limit(
         static_cast<std::uint64_t>(std::max<std::int64_t>(0, state_->options.max_body_bytes)));
-    lowest().expires_after(state_->idle_timeout());
+    lowest().expires_after(state_->header_timeout());
     http::async_read_header(
         stream_, buffer_, *parser_,
         beast::bind_front_handler(&HttpSession::on_header, this->shared_from_this()));
@@ -109,6 +112,15 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
           413, "payload_too_large",
           "the body exceeds " + std::to_string(state_->options.max_body_bytes) + " bytes"));
     }
+    // Nor is a body read that the head's token may not send: a peer without a valid token
+    // cannot hold the connection for the body's deadline.
+    if (!parser_->is_done()) {
+      if (auto refusal = refuse_before_body(state_->service, req.method_string(), req.target(),
+                                            req[http::field::authorization])) {
+        return reply_and_close(std::move(*refusal));
+      }
+    }
+    lowest().expires_after(state_->idle_timeout());  // the body's deadline, from the head on
     if (beast::iequals(req[http::field::expect], "100-continue")) {
       continue_.emplace(http::status::continue_, version_);
       http::async_write(stream_, *continue_,
@@ -121,7 +133,7 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     read_body();
   }
 
-  // The deadline set before the head still runs: head and body share one idle_timeout_s.
+  // The body's deadline (set in on_header) still runs: trickling does not extend it.
   void read_body() {
     http::async_read(stream_, buffer_, *parser_,
                      beast::bind_front_handler(&HttpSession::on_body, this->shared_from_this()));

@@ -57,33 +57,51 @@ void Listener::on_accept(boost::system::error_code ec, tcp::socket socket) {
     return;
   }
   if (state_->stats.connections.load() >= state_->options.max_connections) {
-    refuse(std::move(socket));
-  } else {
-    run_http_session(state_, std::move(socket), ConnectionSlot(state_->stats));
+    refuse(std::move(socket), Limit::kServer);
+    return accept();
   }
+  boost::system::error_code peer_ec;
+  const auto peer = socket.remote_endpoint(peer_ec);
+  if (peer_ec) {  // already gone
+    boost::system::error_code ignored;
+    socket.close(ignored);
+    return accept();
+  }
+  const auto key = PeerTable::key_of(peer.address());
+  if (!state_->peers.try_add(key, state_->options.max_connections_per_peer)) {
+    refuse(std::move(socket), Limit::kPeer);
+    return accept();
+  }
+  run_http_session(state_, std::move(socket), ConnectionSlot(state_->stats, state_->peers, key));
   accept();
 }
 
-void Listener::refuse(tcp::socket socket) {
+void Listener::refuse(tcp::socket socket, Limit limit) {
   const auto n = ++state_->stats.connections_refused;
   // One line for the first refusal and then every 1000th, not one per connection.
   if (n == 1 || n % 1000 == 0) {
-    daemon::log_warning("api: refusing connections: max_connections (" +
-                        std::to_string(state_->options.max_connections) + ") reached (" +
-                        std::to_string(n) + " refused so far)");
+    daemon::log_warning("api: refusing connections: " +
+                        (limit == Limit::kServer
+                             ? "max_connections (" + std::to_string(state_->options.max_connections)
+                             : "max_connections_per_peer (" +
+                                   std::to_string(state_->options.max_connections_per_peer)) +
+                        ") reached (" + std::to_string(n) + " refused so far)");
   }
   boost::system::error_code ignored;
   if (!state_->tls) {
-    // Best effort, never blocking the accept loop: a fresh socket's send buffer takes it.
-    static const std::string kReply = [] {
-      const std::string body = error_body("too_many_connections",
-                                          "the server is at its connection limit; retry later", "");
+    const auto reply = [](std::string_view message) {
+      const std::string body = error_body("too_many_connections", message, "");
       return "HTTP/1.1 503 Service Unavailable\r\nServer: ptzcovd\r\nContent-Type: "
              "application/json\r\nRetry-After: 1\r\nConnection: close\r\nContent-Length: " +
              std::to_string(body.size()) + "\r\n\r\n" + body;
-    }();
+    };
+    static const std::string kServerReply =
+        reply("the server is at its connection limit; retry later");
+    static const std::string kPeerReply =
+        reply("this address has as many connections open as the server allows one peer");
+    // Best effort, never blocking the accept loop: a fresh socket's send buffer takes it.
     socket.non_blocking(true, ignored);
-    socket.write_some(asio::buffer(kReply), ignored);
+    socket.write_some(asio::buffer(limit == Limit::kServer ? kServerReply : kPeerReply), ignored);
   }
   socket.shutdown(tcp::socket::shutdown_both, ignored);
   socket.close(ignored);

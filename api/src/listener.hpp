@@ -1,5 +1,6 @@
 // Listener: accepts connections, each on its own strand, and refuses those beyond
-// max_connections at once (503 on plain HTTP; a TLS peer is just closed).
+// max_connections, or beyond max_connections_per_peer from one peer, at once (503 on plain
+// HTTP; a TLS peer is just closed).
 #pragma once
 
 #include <memory>
@@ -26,7 +27,8 @@ class Listener : public std::enable_shared_from_this<Listener> {
  private:
   void accept();
   void on_accept(boost::system::error_code ec, boost::asio::ip::tcp::socket socket);
-  void refuse(boost::asio::ip::tcp::socket socket);
+  enum class Limit { kServer, kPeer };
+  void refuse(boost::asio::ip::tcp::socket socket, Limit limit);
 
   boost::asio::io_context& ioc_;
   boost::asio::strand<boost::asio::io_context::executor_type> strand_;

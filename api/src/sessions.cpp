@@ -1,8 +1,43 @@
 #include "sessions.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace ptzcov::api {
+
+PeerTable::Key PeerTable::key_of(const boost::asio::ip::address& address) noexcept {
+  Key key{};
+  if (address.is_v4()) {
+    const auto bytes = address.to_v4().to_bytes();
+    std::copy(bytes.begin(), bytes.end(), key.begin());
+    return key;
+  }
+  const auto v6 = address.to_v6();
+  if (v6.is_v4_mapped())
+    return key_of(boost::asio::ip::make_address_v4(boost::asio::ip::v4_mapped, v6));
+  const auto bytes = v6.to_bytes();
+  std::copy(bytes.begin(), bytes.begin() + 8, key.begin());  // the /64
+  key[15] = 1;  // never equal to an IPv4 key, whose last 12 bytes are 0
+  return key;
+}
+
+bool PeerTable::try_add(const Key& peer, int limit) {
+  std::lock_guard lock(mutex_);
+  int& open = open_[peer];
+  if (open >= limit) {
+    if (open == 0) open_.erase(peer);
+    return false;
+  }
+  ++open;
+  return true;
+}
+
+void PeerTable::remove(const Key& peer) noexcept {
+  std::lock_guard lock(mutex_);
+  const auto it = open_.find(peer);
+  if (it == open_.end()) return;
+  if (--it->second <= 0) open_.erase(it);
+}
 
 bool SessionRegistry::add(const std::shared_ptr<Session>& session) {
   std::lock_guard lock(mutex_);

@@ -1,14 +1,17 @@
 // What the listener and the sessions share: the registry of live sessions (so that stop() can
-// reach every one), the per-connection slot that enforces max_connections, and SharedState,
-// the one object every session holds (chat-multi's shared_state).
+// reach every one), the per-connection slot that enforces max_connections and
+// max_connections_per_peer, and SharedState, the one object every session holds (chat-multi's
+// shared_state).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 
+#include <boost/asio/ip/address.hpp>
 #include <boost/asio/ssl/context.hpp>
 #include <boost/asio/thread_pool.hpp>
 
@@ -44,16 +47,41 @@ class SessionRegistry {
   bool stopping_ = false;
 };
 
-// One counted connection, moved from the HTTP session to the WebSocket session on upgrade.
+// Open connections per peer. A peer is an IPv4 address (an IPv4-mapped IPv6 one counts as
+// IPv4) or an IPv6 /64, the block one host typically has to itself.
+class PeerTable {
+ public:
+  using Key = std::array<unsigned char, 16>;
+  static Key key_of(const boost::asio::ip::address& address) noexcept;
+  // Counts one more connection of `peer` unless it has `limit` already.
+  bool try_add(const Key& peer, int limit);
+  void remove(const Key& peer) noexcept;
+
+ private:
+  std::mutex mutex_;
+  std::map<Key, int> open_;
+};
+
+// One counted connection (globally and for its peer), moved from the HTTP session to the
+// WebSocket session on upgrade.
 class ConnectionSlot {
  public:
   ConnectionSlot() = default;
-  explicit ConnectionSlot(ServerStats& stats) noexcept : stats_(&stats) { ++stats.connections; }
-  ConnectionSlot(ConnectionSlot&& o) noexcept : stats_(std::exchange(o.stats_, nullptr)) {}
+  // `peers` has already counted `peer` (PeerTable::try_add); the slot gives it back.
+  ConnectionSlot(ServerStats& stats, PeerTable& peers, const PeerTable::Key& peer) noexcept
+      : stats_(&stats), peers_(&peers), peer_(peer) {
+    ++stats.connections;
+  }
+  ConnectionSlot(ConnectionSlot&& o) noexcept
+      : stats_(std::exchange(o.stats_, nullptr)),
+        peers_(std::exchange(o.peers_, nullptr)),
+        peer_(o.peer_) {}
   ConnectionSlot& operator=(ConnectionSlot&& o) noexcept {
     if (this != &o) {
       release();
       stats_ = std::exchange(o.stats_, nullptr);
+      peers_ = std::exchange(o.peers_, nullptr);
+      peer_ = o.peer_;
     }
     return *this;
   }
@@ -64,9 +92,13 @@ class ConnectionSlot {
  private:
   void release() noexcept {
     if (stats_ != nullptr) --stats_->connections;
+    if (peers_ != nullptr) peers_->remove(peer_);
     stats_ = nullptr;
+    peers_ = nullptr;
   }
   ServerStats* stats_ = nullptr;
+  PeerTable* peers_ = nullptr;
+  PeerTable::Key peer_{};
 };
 
 struct SharedState {
@@ -83,6 +115,7 @@ struct SharedState {
   ServerStats stats;
   const Router router;
   SessionRegistry sessions;
+  PeerTable peers;
   const std::unique_ptr<boost::asio::ssl::context> tls;  // null: plain HTTP
   // Handlers run here, not on the I/O threads: Service writes wait for fsync, PNGs take a
   // while, and none of that may hold up other connections' reads, writes and timers.
@@ -91,6 +124,12 @@ struct SharedState {
   std::chrono::steady_clock::duration idle_timeout() const {
     return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(options.idle_timeout_s));
+  }
+  // A request head (and the wait for it; a TLS handshake before the first one) must arrive
+  // within this: until then the peer has shown no token.
+  std::chrono::steady_clock::duration header_timeout() const {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(options.header_timeout_s));
   }
   // A response the peer does not take within this is abandoned (a stalled reader).
   std::chrono::steady_clock::duration write_timeout() const {

@@ -5,6 +5,13 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -81,6 +88,91 @@ std::optional<json> wait_for_state(int port, const std::function<bool(const json
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return std::nullopt;
+}
+
+RawConnection::RawConnection(int port, const std::string& source) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return;
+  sockaddr_in from{};
+  from.sin_family = AF_INET;
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (::inet_pton(AF_INET, source.c_str(), &from.sin_addr) != 1 ||
+      ::inet_pton(AF_INET, "127.0.0.1", &to.sin_addr) != 1 ||
+      ::bind(fd, reinterpret_cast<const sockaddr*>(&from), sizeof from) != 0 ||
+      ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) != 0) {
+    ::close(fd);
+    return;
+  }
+  fd_ = fd;
+}
+
+RawConnection::~RawConnection() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool RawConnection::send(const std::string& bytes) {
+  std::size_t sent = 0;
+  while (fd_ >= 0 && sent < bytes.size()) {
+    const auto n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += static_cast<std::size_t>(n);
+  }
+  return fd_ >= 0;
+}
+
+bool RawConnection::closed_within(std::chrono::milliseconds timeout, std::string* received) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (fd_ >= 0 && !eof_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd_, POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) return false;
+    char buf[4096];
+    const auto n = ::recv(fd_, buf, sizeof buf, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      eof_ = true;  // an orderly close or a reset: either way the server let go
+      break;
+    }
+    if (received != nullptr) received->append(buf, static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+int RawConnection::response_within(std::chrono::milliseconds timeout, std::string* received) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const Reply r = parse_response(*received);
+    if (r.status != 0) return r.status;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
+    if (eof_ || fd_ < 0 || left.count() <= 0) return 0;
+    // A short read step: the response may be complete before the server closes.
+    closed_within(std::min(left, std::chrono::milliseconds(50)), received);
+  }
+}
+
+Reply parse_response(const std::string& raw) {
+  const auto head_end = raw.find("\r\n\r\n");
+  if (head_end == std::string::npos || raw.rfind("HTTP/1.", 0) != 0) return {};
+  const std::string head = raw.substr(0, head_end);
+  std::smatch m;
+  std::size_t length = 0;
+  if (std::regex_search(head, m, std::regex("\r\n[Cc]ontent-[Ll]ength: *([0-9]+)")))
+    length = std::stoul(m[1]);
+  if (raw.size() < head_end + 4 + length) return {};
+  Reply r;
+  r.status = std::stoi(raw.substr(9, 3));
+  r.body = raw.substr(head_end + 4, length);
+  if (std::regex_search(head, m, std::regex("\r\n[Cc]ontent-[Tt]ype: *([^\r]*)")))
+    r.content_type = m[1];
+  return r;
 }
 
 struct StreamClient::Impl {

@@ -53,6 +53,30 @@ std::optional<nlohmann::json> wait_for_state(int port,
                                              const std::function<bool(const nlohmann::json&)>& pred,
                                              std::chrono::milliseconds timeout);
 
+// A raw TCP connection to 127.0.0.1:port from `source` (any 127.0.0.0/8 address: another peer
+// to the daemon), for half-sent requests. Every read has a deadline.
+class RawConnection {
+ public:
+  RawConnection(int port, const std::string& source = "127.0.0.1");
+  ~RawConnection();
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+  bool connected() const noexcept { return fd_ >= 0; }
+  bool send(const std::string& bytes);  // false: the connection is gone
+  // Reads until the peer closes (true) or `timeout` passes (false); what came is appended.
+  bool closed_within(std::chrono::milliseconds timeout, std::string* received = nullptr);
+  // Reads until `received` holds a complete response head and its Content-Length body, the
+  // peer closes, or `timeout` passes; returns the status (0: no complete response).
+  int response_within(std::chrono::milliseconds timeout, std::string* received);
+
+ private:
+  int fd_ = -1;
+  bool eof_ = false;
+};
+
+// The status and body of an HTTP response at the start of `raw` (0 when there is none).
+Reply parse_response(const std::string& raw);
+
 class StreamClient {
  public:
   StreamClient(int port, const std::string& token = kViewerToken);
