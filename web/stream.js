@@ -3,6 +3,7 @@
 
 import { API, ApiError, getJson, getToken } from "./api.js";
 
+const STREAM_PROTOCOL = "ptzcov.v1";
 const MIN_DELAY_MS = 500;
 const MAX_DELAY_MS = 15000;
 
@@ -52,13 +53,17 @@ export class Stream {
 
   // The token goes in Sec-WebSocket-Protocol ("bearer.<token>"), which stays out of URLs and
   // access logs; one with characters a protocol name cannot hold goes as ?token= instead.
+  // "ptzcov.v1" is offered first so that the server selects it: a handshake must echo one
+  // offered protocol, and it must not be the one that carries the token.
   open() {
     const scheme = window.location.protocol === "https:" ? "wss:" : "ws:";
     const url = scheme + "//" + window.location.host + API + "/stream";
     const token = getToken();
-    if (!token) return new WebSocket(url);
-    if (/^[A-Za-z0-9!#$%&'*+.^_`|~-]+$/.test(token)) return new WebSocket(url, ["bearer." + token]);
-    return new WebSocket(url + "?token=" + encodeURIComponent(token));
+    if (!token) return new WebSocket(url, [STREAM_PROTOCOL]);
+    if (/^[A-Za-z0-9!#$%&'*+.^_`|~-]+$/.test(token)) {
+      return new WebSocket(url, [STREAM_PROTOCOL, "bearer." + token]);
+    }
+    return new WebSocket(url + "?token=" + encodeURIComponent(token), [STREAM_PROTOCOL]);
   }
 
   connect() {

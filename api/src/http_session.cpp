@@ -212,6 +212,9 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     msg.set(http::field::server, "ptzcovd");
     if (!res.content_type.empty()) msg.set(http::field::content_type, res.content_type);
     msg.set("X-Content-Type-Options", "nosniff");
+    msg.set("Content-Security-Policy", kContentSecurityPolicy);
+    msg.set(http::field::x_frame_options, "DENY");
+    msg.set("Referrer-Policy", "no-referrer");
     bool cache_set = false;
     for (const auto& [name, value] : res.headers) {
       msg.insert(name, value);

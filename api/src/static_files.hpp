@@ -11,6 +11,16 @@
 
 namespace ptzcov::api {
 
+// Sent with every response. The dashboard keeps its bearer token in localStorage, so only the
+// daemon's own files may run in its page: no inline script or style, no other origin, no
+// plugins, no <base> redirection, and no framing (clickjacking). connect-src 'self' covers the
+// stream's ws:/wss: URL of the same host (CSP Level 3). The same in X-Frame-Options for
+// browsers without frame-ancestors.
+inline constexpr std::string_view kContentSecurityPolicy =
+    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self'; "
+    "connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'self'; "
+    "frame-ancestors 'none'";
+
 // GET of `raw_path` (still percent-encoded, without the query): 200 with the file, 301 to add
 // the '/' of a directory, 400 "invalid_path" for traversal attempts, 404 otherwise (also when
 // web_root is empty or missing).

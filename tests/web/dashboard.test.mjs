@@ -202,8 +202,33 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     page.on("pageerror", (e) => consoleErrors.push("uncaught: " + e.message));
     const wsUrls = [];
     page.on("websocket", (ws) => wsUrls.push(ws.url()));
+    // The stream's handshakes as the browser saw them (Playwright does not show the 101 itself).
+    const handshakes = [];
+    const cdp = await context.newCDPSession(page);
+    await cdp.send("Network.enable");
+    cdp.on("Network.webSocketWillSendHandshakeRequest", (e) =>
+      handshakes.push({ id: e.requestId, request: e.request.headers, response: null }));
+    cdp.on("Network.webSocketHandshakeResponseReceived", (e) => {
+      const h = handshakes.find((x) => x.id === e.requestId && !x.response);
+      if (h) h.response = { status: e.response.status, headers: e.response.headers };
+    });
+    // Anything the Content-Security-Policy blocks is recorded by the page itself.
+    await page.addInitScript(() => {
+      window.__cspViolations = [];
+      document.addEventListener("securitypolicyviolation", (e) =>
+        window.__cspViolations.push(e.violatedDirective + " " + e.blockedURI));
+    });
 
-    await page.goto(origin + "/#token=" + token);
+    const documentResponse = await page.goto(origin + "/#token=" + token);
+    // The page that holds the token in localStorage cannot be framed and runs only its own code.
+    const docHeaders = documentResponse.headers();
+    const csp = docHeaders["content-security-policy"] || "";
+    assert.match(csp, /(^|;\s*)default-src 'self'(;|$)/, "CSP: " + csp);
+    assert.match(csp, /(^|;\s*)frame-ancestors 'none'(;|$)/, "CSP: " + csp);
+    assert.doesNotMatch(csp, /unsafe/, "CSP: " + csp);
+    assert.equal(docHeaders["x-frame-options"], "DENY");
+    assert.equal(docHeaders["x-content-type-options"], "nosniff");
+    assert.equal(docHeaders["referrer-policy"], "no-referrer");
     // The token moved from the address bar into storage.
     assert.equal(new URL(page.url()).hash, "");
     assert.equal(await page.evaluate(() => localStorage.getItem("ptzcov.token")), token);
@@ -214,6 +239,17 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
               "WebSocket URLs: " + wsUrls.join(", "));
     // The token travels in Sec-WebSocket-Protocol, not in the URL (which servers log).
     assert.ok(wsUrls.every((u) => !u.includes(token)), "token in a WebSocket URL");
+    // The handshake offers ptzcov.v1 first and the 101 selects it: the token is never echoed.
+    const answered = await until("the stream's 101 seen", async () =>
+      handshakes.find((h) => h.response && h.response.status === 101));
+    const header = (headers, name) =>
+      Object.entries(headers).find(([k]) => k.toLowerCase() === name)?.[1] ?? "";
+    assert.match(header(answered.request, "sec-websocket-protocol"), /^ptzcov\.v1,\s*bearer\./,
+                 "offered: " + header(answered.request, "sec-websocket-protocol").replace(token, "TOKEN"));
+    assert.equal(header(answered.response.headers, "sec-websocket-protocol"), "ptzcov.v1");
+    for (const [name, value] of Object.entries(answered.response.headers)) {
+      assert.ok(!String(value).includes(token), "the token echoed in the 101's " + name);
+    }
 
     // Three cameras, online, in the table; their ids are the config's.
     const config = await api("GET", "/config");
@@ -362,6 +398,7 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     await other.close();
 
     assert.deepEqual(consoleErrors, [], "console errors");
+    assert.deepEqual(await page.evaluate(() => window.__cspViolations), [], "CSP violations");
     assert.deepEqual(outside, [], "requests that left the origin");
     await stop(daemon);
   } finally {
