@@ -81,7 +81,9 @@ class WebSocketSession : public Session,
   }
 
   void run() {
-    if (!state_->sessions.add(this->shared_from_this())) return;
+    // The outbox exists before the session is registered and is never replaced: stop()'s
+    // thread reads outbox_ (shutdown()) and may do so as soon as add() has returned. The
+    // registry's mutex orders this write before that read; written after add(), it raced.
     auto weak = this->weak_from_this();
     outbox_ = std::make_shared<Outbox>(
         [executor = ws_.get_executor(), weak](std::shared_ptr<const std::string> message) {
@@ -89,6 +91,7 @@ class WebSocketSession : public Session,
             if (auto self = weak.lock()) self->enqueue(std::move(message));
           });
         });
+    if (!state_->sessions.add(this->shared_from_this())) return;
     beast::get_lowest_layer(ws_).expires_never();  // the websocket stream keeps its own timers
     if (state_->options.ws_send_buffer_bytes > 0) {
       boost::system::error_code ignored;  // a refused size leaves the default: not fatal
@@ -110,6 +113,9 @@ class WebSocketSession : public Session,
                                                          this->shared_from_this()));
   }
 
+  // Any thread. The outbox is closed here, synchronously, not on the strand: the Service
+  // outlives the Server, so once stop() returns no delivery may post onto this session's
+  // executor (whose io_context is about to go). Everything else happens on the strand.
   void shutdown() override {
     unsubscribe();
     asio::post(ws_.get_executor(), [weak = this->weak_from_this()] {
@@ -203,7 +209,7 @@ class WebSocketSession : public Session,
   UpgradeRequest request_;
   std::string protocol_;
   ConnectionSlot slot_;
-  std::shared_ptr<Outbox> outbox_;
+  std::shared_ptr<Outbox> outbox_;  // set in run() before registration, then only read
   beast::flat_buffer read_buffer_;
   std::deque<std::shared_ptr<const std::string>> queue_;  // the front one is being written
   bool counted_ = false;
