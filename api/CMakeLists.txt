@@ -22,6 +22,7 @@ add_library(ptzcov_api STATIC
   src/websocket_session.cpp
   src/sessions.cpp
   src/router.cpp
+  src/render_queue.cpp
   src/url.cpp
   src/auth.cpp
   src/static_files.cpp

@@ -166,9 +166,11 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     r.body = std::move(req.body());
     if (state_->sessions.stopping()) return close_now();
     asio::post(state_->handlers, [self = this->shared_from_this(), r = std::move(r)] {
-      Response res = self->state_->router.handle(r);
-      asio::post(self->executor_,
-                 [self, res = std::move(res)]() mutable { self->write(std::move(res)); });
+      // The reply may come from a render thread, later: it only posts the write to the strand.
+      self->state_->router.handle(r, [self](Response res) {
+        asio::post(self->executor_,
+                   [self, res = std::move(res)]() mutable { self->write(std::move(res)); });
+      });
     });
   }
 

@@ -62,7 +62,8 @@ void ServerStats::record_request(std::string_view method, std::string_view route
   ++h.count;
 }
 
-std::string ServerStats::exposition(const daemon::ServiceMetrics& s) const {
+std::string ServerStats::exposition(const daemon::ServiceMetrics& s,
+                                    const RenderCounts& renders) const {
   std::string out;
   out.reserve(8192);
   const auto counter = [&](std::string_view name, std::string_view help, double v) {
@@ -93,6 +94,22 @@ std::string ServerStats::exposition(const daemon::ServiceMetrics& s) const {
   counter("ptzcov_state_saves_total", "State files written.", static_cast<double>(s.state_saves));
   counter("ptzcov_state_save_errors_total", "State files that could not be written.",
           static_cast<double>(s.state_save_errors));
+  family(out, "ptzcov_renders_total", "counter",
+         "Coverage renders computed: PNG pictures drawn and JSON rasters built.");
+  out.append("ptzcov_renders_total{format=\"png\"} ")
+      .append(std::to_string(s.png_renders))
+      .append("\n");
+  out.append("ptzcov_renders_total{format=\"json\"} ")
+      .append(std::to_string(s.raster_builds))
+      .append("\n");
+  counter("ptzcov_render_cache_hits_total",
+          "PNG requests answered with the picture already drawn for the publication.",
+          static_cast<double>(s.render_cache_hits));
+  gauge("ptzcov_render_requests_pending",
+        "/coverage requests waiting for a render or joined to one in progress.", renders.pending);
+  counter("ptzcov_renders_refused_total",
+          "/coverage requests refused (503) for a full render queue.",
+          static_cast<double>(renders.refused));
 
   gauge("ptzcov_http_connections", "Open HTTP and WebSocket connections.", connections.load());
   counter("ptzcov_http_connections_refused_total", "Connections refused at max_connections.",

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "ptzcov/daemon/service.hpp"
+#include "render_queue.hpp"
 
 namespace ptzcov::api {
 
@@ -29,7 +30,7 @@ class ServerStats {
   // the standard few are counted as "OTHER", so the label set stays bounded.
   void record_request(std::string_view method, std::string_view route, int status, double seconds);
 
-  std::string exposition(const daemon::ServiceMetrics& service) const;
+  std::string exposition(const daemon::ServiceMetrics& service, const RenderCounts& renders) const;
 
  private:
   static constexpr std::array<double, 12> kBuckets{0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,

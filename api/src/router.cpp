@@ -14,6 +14,7 @@
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/service.hpp"
 #include "ptzcov/fields/reader.hpp"
+#include "render_queue.hpp"
 #include "static_files.hpp"
 #include "url.hpp"
 
@@ -24,14 +25,19 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kDefaultPngWidth = 800;  // the Service bounds it
+constexpr int kDefaultPngWidth = 800;
 
 struct Call {
   daemon::Service& service;
   const ServerStats& stats;
+  RenderQueue& renders;
+  std::int64_t max_raster_cells;
   std::string_view query;
   std::vector<std::string> params;  // the decoded {id} segments, in order
   json body;
+  // For a handler that hands its work to the render queue: called, once, with the response.
+  const Router::Reply* reply = nullptr;
+  bool deferred = false;  // the handler did so; its return value is ignored
 };
 
 using Handler = Response (*)(Call&);
@@ -153,19 +159,67 @@ Response step(Call& c) {
   return json_response(200, {{"paused", c.service.metrics().paused}});
 }
 
+std::int64_t integer_param(std::string_view query, std::string_view name, std::int64_t fallback,
+                           std::string_view unit) {
+  const auto text = query_param(query, name);
+  if (!text) return fallback;
+  std::int64_t value = 0;
+  const auto r = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (r.ec != std::errc() || r.ptr != text->data() + text->size()) {
+    throw daemon::invalid(std::string(name), "expected an integer number of " + std::string(unit));
+  }
+  return value;
+}
+
+Response busy(const RenderQueue::Refusal& refusal, std::size_t capacity) {
+  Response r = error_response(503, "busy",
+                              "the render queue is full (render_queue " + std::to_string(capacity) +
+                                  " renders waiting); retry after " +
+                                  std::to_string(refusal.retry_after_s) + " s");
+  r.headers.emplace_back("Retry-After", std::to_string(refusal.retry_after_s));
+  return r;
+}
+
+// Runs `work` on the render queue, which answers; identical requests (`key`) share one run.
+Response defer(Call& c, std::string key, RenderQueue::Work work) {
+  const Router::Reply& reply = *c.reply;
+  if (const auto refusal = c.renders.submit(key, std::move(work), reply)) {
+    return busy(*refusal, c.renders.capacity());
+  }
+  c.deferred = true;
+  return {};
+}
+
+// Heavy: the raster and the picture are computed on the render queue, never on the handler
+// pool, so that /health, /state and the writes do not wait behind them. A picture already drawn
+// for the current publication is answered at once.
 Response get_coverage(Call& c) {
   const std::string format = query_param(c.query, "format").value_or("json");
-  if (format == "json") return json_response(200, c.service.coverage());
-  if (format != "png") throw daemon::invalid("format", "format must be \"json\" or \"png\"");
-  int width = kDefaultPngWidth;
-  if (const auto w = query_param(c.query, "width")) {
-    const auto r = std::from_chars(w->data(), w->data() + w->size(), width);
-    if (r.ec != std::errc() || r.ptr != w->data() + w->size()) {
-      throw daemon::invalid("width", "expected an integer number of pixels");
+  if (format == "json") {
+    const std::int64_t max_cells = integer_param(c.query, "max_cells", c.max_raster_cells, "cells");
+    if (max_cells < 1 || max_cells > c.max_raster_cells) {
+      throw daemon::invalid("max_cells", "expected 1 to " + std::to_string(c.max_raster_cells) +
+                                             " cells (the server's raster limit)");
     }
+    daemon::Service& service = c.service;
+    return defer(c, "json:" + std::to_string(max_cells),
+                 [&service, max_cells] { return json_response(200, service.coverage(max_cells)); });
   }
-  const auto png = c.service.coverage_png(width);
-  return text_response(200, "image/png", std::string(png.begin(), png.end()));
+  if (format != "png") throw daemon::invalid("format", "format must be \"json\" or \"png\"");
+  const std::int64_t wide = integer_param(c.query, "width", kDefaultPngWidth, "pixels");
+  if (wide < 64 || wide > 4096) throw daemon::invalid("width", "expected 64 to 4096 pixels");
+  const int width = static_cast<int>(wide);
+  const auto png_response = [](std::shared_ptr<const std::string> png) {
+    Response r;
+    r.content_type = "image/png";
+    r.body = std::move(png);
+    return r;
+  };
+  if (auto png = c.service.cached_coverage_png(width)) return png_response(std::move(png));
+  daemon::Service& service = c.service;
+  return defer(c, "png:" + std::to_string(width), [&service, width, png_response] {
+    return png_response(service.coverage_png(width));
+  });
 }
 
 Response get_openapi(Call&) {
@@ -177,7 +231,7 @@ Response get_openapi(Call&) {
 
 Response get_metrics(Call& c) {
   return text_response(200, std::string(kMetricsContentType),
-                       c.stats.exposition(c.service.metrics()));
+                       c.stats.exposition(c.service.metrics(), c.renders.counts()));
 }
 
 // A plain GET of the stream: the upgrade itself is taken over by the HTTP session.
@@ -315,25 +369,27 @@ const std::vector<RouteInfo>& route_table() {
   return table;
 }
 
-Response Router::handle(const Request& request) const noexcept {
+void Router::handle(const Request& request, const Reply& reply) const noexcept {
+  std::optional<Response> r;
   try {
-    return dispatch(request);
+    r = dispatch(request, reply);
   } catch (...) {
     try {
-      return response_for_current_exception(request.method + " " +
-                                            std::string(split_target(request.target).path));
+      r = response_for_current_exception(request.method + " " +
+                                         std::string(split_target(request.target).path));
     } catch (...) {
-      return Response{500,
-                      "application/json",
-                      std::make_shared<const std::string>(
-                          R"({"error":{"code":"internal","message":"internal error","field":""}})"),
-                      {},
-                      "unmatched"};
+      r = Response{500,
+                   "application/json",
+                   std::make_shared<const std::string>(
+                       R"({"error":{"code":"internal","message":"internal error","field":""}})"),
+                   {},
+                   "unmatched"};
     }
   }
+  if (r) reply(std::move(*r));
 }
 
-Response Router::dispatch(const Request& request) const {
+std::optional<Response> Router::dispatch(const Request& request, const Reply& reply) const {
   const Target target = split_target(request.target);
   const std::string_view path = target.path;
   const bool api = path == kApiPrefix || (path.size() > kApiPrefix.size() &&
@@ -382,12 +438,19 @@ Response Router::dispatch(const Request& request) const {
   }
 
   const RouteInfo& info = found->info;
+  bool deferred = false;
   Response r = [&]() -> Response {
     if (info.role) {
       if (auto refusal = authorize(service_, bearer_token(request.authorization), *info.role))
         return std::move(*refusal);
     }
-    Call call{service_, stats_, target.query, std::move(params), {}};
+    Call call{service_, stats_, renders_, max_raster_cells_, target.query, std::move(params), {}};
+    // A response from the render queue comes later, on its thread: labelled like this one.
+    const Reply labelled = [reply, route = std::string_view(info.path)](Response later) {
+      later.route = route;
+      reply(std::move(later));
+    };
+    call.reply = &labelled;
     if (info.json_body) {
       if (!is_json_type(request.content_type)) {
         return error_response(415, "unsupported_media_type",
@@ -416,11 +479,14 @@ Response Router::dispatch(const Request& request) const {
       }
     }
     try {
-      return found->handler(call);
+      Response answer = found->handler(call);
+      if (call.deferred) deferred = true;
+      return answer;
     } catch (...) {
       return response_for_current_exception(request.method + " " + info.path);
     }
   }();
+  if (deferred) return std::nullopt;
   r.route = info.path;
   return r;
 }

@@ -38,6 +38,9 @@ void check(const ServerOptions& o) {
   if (o.threads < 1) problems += "; threads: must be at least 1";
   if (o.ws_max_queue < 1) problems += "; ws_max_queue: must be at least 1";
   if (o.ws_send_buffer_bytes < 0) problems += "; ws_send_buffer_bytes: must not be negative";
+  if (o.render_threads < 1) problems += "; render_threads: must be at least 1";
+  if (o.render_queue < 1) problems += "; render_queue: must be at least 1";
+  if (o.max_raster_cells < 1) problems += "; max_raster_cells: must be at least 1";
   if (!problems.empty()) throw std::runtime_error("api options: " + problems.substr(2));
 }
 
@@ -76,11 +79,14 @@ struct Server::Impl {
         ioc(std::max(1, options.threads)),
         handlers(static_cast<std::size_t>(std::max(1, options.threads))) {}
 
+  // Created by start(), once the options are checked.
+
   daemon::Service& service;
   ServerOptions options;
   // Destroyed last (declared first): sessions still owned by its queued handlers go with it.
   asio::io_context ioc;
   asio::thread_pool handlers;
+  std::unique_ptr<RenderQueue> renders;  // /coverage's heavy work, off the handler pool
   std::shared_ptr<SharedState> state;
   std::shared_ptr<Listener> listener;
   std::vector<std::thread> threads;
@@ -108,7 +114,9 @@ void Server::start() {
     daemon::log_warning("api: web_root " + m.options.web_root +
                         " is not a directory: no dashboard");
   }
-  m.state = std::make_shared<SharedState>(m.service, m.options, tls_context(m.options), m.handlers);
+  m.renders = std::make_unique<RenderQueue>(m.options.render_threads, m.options.render_queue);
+  m.state = std::make_shared<SharedState>(m.service, m.options, tls_context(m.options), m.handlers,
+                                          *m.renders);
   try {
     tcp::resolver resolver(m.ioc);
     const auto endpoints =
@@ -153,7 +161,8 @@ void Server::stop() {
   m.stopped = true;
   m.listener->close();
   m.state->sessions.shutdown_all();  // WebSocket subscriptions end here, synchronously
-  m.handlers.join();
+  m.handlers.join();                 // no submissions to the render queue after this
+  m.renders->stop();                 // waiting renders are answered 503; a running one finishes
   if (!m.state->sessions.wait_empty(kStopGrace)) {
     daemon::log_warning("api: stop: sessions still open after the grace period; stopping anyway");
   }

@@ -14,6 +14,7 @@
 
 #include "metrics.hpp"
 #include "ptzcov/api/server.hpp"
+#include "render_queue.hpp"
 #include "router.hpp"
 
 namespace ptzcov::api {
@@ -71,10 +72,10 @@ class ConnectionSlot {
 
 struct SharedState {
   SharedState(daemon::Service& s, ServerOptions o, std::unique_ptr<boost::asio::ssl::context> t,
-              boost::asio::thread_pool& h)
+              boost::asio::thread_pool& h, RenderQueue& renders)
       : service(s),
         options(std::move(o)),
-        router(s, options.web_root, stats),
+        router(s, options.web_root, stats, renders, options.max_raster_cells),
         tls(std::move(t)),
         handlers(h) {}
 

@@ -180,30 +180,71 @@ json Service::density() const {
   return shown_density(impl_->accepted.density);
 }
 
-json Service::coverage() const {
+namespace {
+
+// The last published snapshot, refused until it has a site with a camera online.
+std::shared_ptr<const Snapshot> coverable(std::mutex& snapshot_mutex,
+                                          const std::shared_ptr<const Snapshot>& published) {
   std::shared_ptr<const Snapshot> snap;
   {
-    std::lock_guard lock(impl_->snapshot_mutex);
-    snap = impl_->snapshot;
+    std::lock_guard lock(snapshot_mutex);
+    snap = published;
   }
   if (!snap->site || snap->cameras.empty()) {
     throw ServiceError(ErrorKind::kUnavailable, "no iteration with a camera online has run yet");
   }
+  return snap;
+}
+
+// `resolution` with every axis divided by the smallest integer factor f (ceil(n / f) cells) that
+// leaves at most max_cells cells.
+Eigen::VectorXi sampled_resolution(const Eigen::VectorXi& resolution, std::int64_t max_cells) {
+  const int largest = resolution.maxCoeff();
+  for (int f = 1;; ++f) {
+    Eigen::VectorXi r = resolution;
+    std::int64_t cells = 1;
+    for (Eigen::Index k = 0; k < r.size(); ++k) {
+      r[k] = (resolution[k] + f - 1) / f;
+      cells *= r[k];
+    }
+    if (cells <= max_cells || f >= largest) return r;
+  }
+}
+
+void check_width(int width_px) {
+  if (width_px < 64 || width_px > 4096) throw invalid("width", "expected 64 to 4096 pixels");
+}
+
+}  // namespace
+
+json Service::coverage(std::int64_t max_cells) const {
+  if (max_cells < 1) throw invalid("max_cells", "expected at least 1 cell");
+  const auto snap = coverable(impl_->snapshot_mutex, impl_->snapshot);
+  const coverage::Grid& g = snap->site->grid();
+  const Eigen::VectorXi resolution = sampled_resolution(g.resolution(), max_cells);
+  // A coarser site over the same box and density when the site's own raster would be too big.
+  std::optional<coverage::Site> sampled;
+  if (resolution != g.resolution()) {
+    sampled.emplace(coverage::Grid(g.min(), g.max(), resolution), snap->site->density());
+  }
+  const coverage::Site& site = sampled ? *sampled : *snap->site;
   coverage::Diagram d;
   {
     std::lock_guard lock(impl_->raster_mutex);
-    d = impl_->raster_engine.diagram(*snap->site, snap->model, snap->cameras, {.raster = true});
+    d = impl_->raster_engine.diagram(site, snap->model, snap->cameras, {.raster = true});
   }
-  const auto& g = snap->site->grid();
-  json res = json::array(), lo = json::array(), hi = json::array();
+  ++impl_->raster_builds;
+  json res = json::array(), full = json::array(), lo = json::array(), hi = json::array();
   for (int k = 0; k < g.dim(); ++k) {
-    res.push_back(g.resolution()[k]);
+    res.push_back(resolution[k]);
+    full.push_back(g.resolution()[k]);
     lo.push_back(g.min()[k]);
     hi.push_back(g.max()[k]);
   }
   return {{"iteration", snap->state.value("iteration", 0)},
           {"H", d.H},
           {"resolution", res},
+          {"site_resolution", full},
           {"min", lo},
           {"max", hi},
           {"camera_ids", snap->camera_ids},
@@ -211,30 +252,74 @@ json Service::coverage() const {
           {"quality", d.raster->quality}};
 }
 
-std::vector<std::uint8_t> Service::coverage_png(int width_px) const {
-  if (width_px < 64 || width_px > 4096) throw invalid("width", "expected 64 to 4096 pixels");
-  std::shared_ptr<const Snapshot> snap;
-  {
-    std::lock_guard lock(impl_->snapshot_mutex);
-    snap = impl_->snapshot;
+std::shared_ptr<const std::string> Service::Impl::picture(
+    const std::shared_ptr<const Snapshot>& snap, int width_px) const {
+  std::lock_guard lock(picture_mutex);
+  if (pictured.lock() != snap) return nullptr;
+  for (const auto& p : pictures) {
+    if (p.width_px == width_px) return p.png;
   }
-  if (!snap->site || snap->cameras.empty()) {
-    throw ServiceError(ErrorKind::kUnavailable, "no iteration with a camera online has run yet");
+  return nullptr;
+}
+
+void Service::Impl::keep_picture(const std::shared_ptr<const Snapshot>& snap, int width_px,
+                                 std::shared_ptr<const std::string> png) const {
+  std::lock_guard lock(picture_mutex);
+  if (pictured.lock() != snap) {
+    pictures.clear();
+    pictured = snap;  // weak: the cache does not keep an old site alive
+  }
+  std::erase_if(pictures, [&](const Picture& p) { return p.width_px == width_px; });
+  if (pictures.size() >= kPicturesKept) pictures.erase(pictures.begin());
+  pictures.push_back({width_px, std::move(png)});
+}
+
+std::shared_ptr<const std::string> Service::cached_coverage_png(int width_px) const {
+  check_width(width_px);
+  const auto snap = coverable(impl_->snapshot_mutex, impl_->snapshot);
+  auto png = impl_->picture(snap, width_px);
+  if (png) ++impl_->render_cache_hits;
+  return png;
+}
+
+std::shared_ptr<const std::string> Service::coverage_png(int width_px) const {
+  check_width(width_px);
+  const auto snap = coverable(impl_->snapshot_mutex, impl_->snapshot);
+  if (auto png = impl_->picture(snap, width_px)) {
+    ++impl_->render_cache_hits;
+    return png;
   }
   std::lock_guard lock(impl_->raster_mutex);
+  // Drawn meanwhile by the holder of raster_mutex that this call waited for?
+  if (auto png = impl_->picture(snap, width_px)) {
+    ++impl_->render_cache_hits;
+    return png;
+  }
+  std::vector<std::uint8_t> bytes;
   try {
-    return render::render_png_bytes(
+    bytes = render::render_png_bytes(
         impl_->raster_engine, *snap->site, snap->model, snap->cameras,
         {.width_px = width_px,
          .title = "iteration " + std::to_string(snap->state.value("iteration", 0))});
   } catch (const render::RenderError& e) {
     throw ServiceError(ErrorKind::kRender, e.what());
   }
+  ++impl_->png_renders;
+  auto png = std::make_shared<const std::string>(bytes.begin(), bytes.end());
+  impl_->keep_picture(snap, width_px, png);
+  return png;
 }
 
 ServiceMetrics Service::metrics() const {
-  std::lock_guard lock(impl_->snapshot_mutex);
-  return impl_->metrics;
+  ServiceMetrics m;
+  {
+    std::lock_guard lock(impl_->snapshot_mutex);
+    m = impl_->metrics;
+  }
+  m.png_renders = impl_->png_renders.load();
+  m.raster_builds = impl_->raster_builds.load();
+  m.render_cache_hits = impl_->render_cache_hits.load();
+  return m;
 }
 
 ApiConfig Service::api_config() const {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -88,14 +89,14 @@ struct Service::Impl {
   ApiConfig api_at_start;
 
   // Lock order: a thread holding one of these mutexes takes only those below it,
-  //   write_mutex > delivery_mutex > mutex > snapshot_mutex > raster_mutex,
+  //   write_mutex > delivery_mutex > mutex > snapshot_mutex > raster_mutex > picture_mutex,
   // and calls subscribers only under delivery_mutex with nothing below it held. ThreadSanitizer's
   // lock-order check holds the code to it in CI.
   // - A writer: write_mutex, then mutex (copy, install), then delivery_mutex > snapshot_mutex
   //   (broadcast), each released before the next but write_mutex.
   // - The loop: mutex for its decisions, released before it iterates or publishes; publishing
   //   takes delivery_mutex > snapshot_mutex.
-  // - Readers: one of mutex, snapshot_mutex or raster_mutex alone.
+  // - Readers: one of mutex, snapshot_mutex or raster_mutex alone (the last with picture_mutex).
   mutable std::mutex write_mutex;  // one writer at a time: validate, save, install
   mutable std::mutex mutex;        // accepted, control flags
   std::condition_variable wake;
@@ -126,6 +127,22 @@ struct Service::Impl {
 
   mutable std::mutex raster_mutex;
   mutable coverage::Engine raster_engine;
+
+  // The last publication's PNGs, by width (the most recently drawn last). Below raster_mutex in
+  // the lock order; held only to look up or store.
+  struct Picture {
+    int width_px;
+    std::shared_ptr<const std::string> png;
+  };
+  static constexpr std::size_t kPicturesKept = 4;
+  mutable std::mutex picture_mutex;
+  mutable std::weak_ptr<const Snapshot> pictured;  // the publication the pictures show
+  mutable std::vector<Picture> pictures;
+  std::shared_ptr<const std::string> picture(const std::shared_ptr<const Snapshot>& snap,
+                                             int width_px) const;
+  void keep_picture(const std::shared_ptr<const Snapshot>& snap, int width_px,
+                    std::shared_ptr<const std::string> png) const;
+  mutable std::atomic<std::int64_t> png_renders{0}, raster_builds{0}, render_cache_hits{0};
 };
 
 }  // namespace ptzcov::daemon

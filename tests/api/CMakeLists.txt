@@ -5,7 +5,7 @@ find_package(OpenSSL REQUIRED COMPONENTS SSL Crypto)
 add_executable(api_tests
   client.cpp tls_client.cpp harness.cpp
   bad_requests_test.cpp rest_test.cpp auth_test.cpp websocket_test.cpp limits_test.cpp
-  metrics_test.cpp openapi_test.cpp tls_test.cpp)
+  metrics_test.cpp openapi_test.cpp tls_test.cpp render_test.cpp)
 target_link_libraries(api_tests PRIVATE ptzcov_flags ptzcov_api ptzcov_daemon ptzcov_test_support
                                         Boost::headers OpenSSL::SSL OpenSSL::Crypto Threads::Threads
                                         GTest::gtest_main)

@@ -25,6 +25,15 @@ struct ServerOptions : daemon::ApiConfig {
   // SO_SNDBUF of stream connections. Fixed rather than autotuned (up to 4 MiB on Linux) so that a
   // stalled client holds little kernel memory and reaches ws_max_queue soon; 0: kernel default.
   int ws_send_buffer_bytes = 256 << 10;
+  // /coverage's renders run on render_threads threads of their own, never on the handler pool;
+  // beyond render_queue distinct renders waiting, a request for another one gets 503 with
+  // Retry-After. Identical requests share a render, and a PNG is drawn once per publication and
+  // width.
+  int render_threads = 1;
+  std::size_t render_queue = 4;
+  // The JSON raster's most cells: a larger site is sampled on a coarser grid (?max_cells lowers
+  // it further). Service::kDefaultMaxRasterCells.
+  std::int64_t max_raster_cells = 1'000'000;
 };
 
 // The configuration's "api" section as server options (web_root defaults to kDefaultWebRoot).

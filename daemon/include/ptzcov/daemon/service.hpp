@@ -35,6 +35,9 @@ struct ServiceMetrics {
   std::int64_t iteration_failures = 0;  // iterations that threw (the loop waits and goes on)
   std::int64_t state_saves = 0;
   std::int64_t state_save_errors = 0;
+  std::int64_t png_renders = 0;        // PNGs drawn (not those answered from the cache)
+  std::int64_t raster_builds = 0;      // JSON rasters computed
+  std::int64_t render_cache_hits = 0;  // PNGs answered from the cache
 };
 
 class Service {
@@ -85,10 +88,22 @@ class Service {
   //                "events": [{"id", "mean", "sigma", "weight", "ttl_s", "expires_at"}]}
   nlohmann::json density() const;
   // GET /coverage: the owner/quality raster at the measured poses of the last iteration. JSON:
-  // {"resolution": [nx, ny, nz], "min", "max", "camera_ids", "owner": [...], "quality": [...]}
-  // cell index = ix + nx * (iy + ny * iz); owner -1 where no camera sees the cell.
-  nlohmann::json coverage() const;
-  std::vector<std::uint8_t> coverage_png(int width_px) const;  // throws kInvalid / kUnavailable
+  // {"iteration", "H", "resolution": [nx, ny, nz], "site_resolution", "min", "max",
+  //  "camera_ids", "owner": [...], "quality": [...]}
+  // cell index = ix + nx * (iy + ny * iz); owner -1 where no camera sees the cell. A site of more
+  // than `max_cells` cells is sampled on a coarser grid over the same box: every axis of
+  // "site_resolution" divided by the smallest integer factor f that fits (ceil(n / f) cells), so
+  // that the document stays bounded whatever the site; H is that grid's. Throws kInvalid when
+  // max_cells < 1, kUnavailable before an iteration with a camera online.
+  static constexpr std::int64_t kDefaultMaxRasterCells = 1'000'000;
+  nlohmann::json coverage(std::int64_t max_cells = kDefaultMaxRasterCells) const;
+  // The picture of the last publication, width_px (64..4096) wide: drawn once per publication
+  // and width (the last few widths are kept), so identical requests get the same bytes. Throws
+  // kInvalid / kUnavailable / kRender.
+  std::shared_ptr<const std::string> coverage_png(int width_px) const;
+  // The same when already drawn for the current publication, else null: never draws, never
+  // waits for a drawing. Throws kInvalid for a bad width.
+  std::shared_ptr<const std::string> cached_coverage_png(int width_px) const;
   ServiceMetrics metrics() const;
   ApiConfig api_config() const;  // as accepted at start (listener changes apply at restart)
   std::optional<Role> authenticate(std::string_view bearer_token) const;
