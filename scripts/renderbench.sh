@@ -100,7 +100,9 @@ print("| measure (wrk -t1 -c4, %s s each) | idle | PNG flood, one width + 50 str
 print("|---|---:|---:|---:|")
 for path in ["health", "state"]:
     w = [wrk("%s-%s" % (c, path)) for c in cols]
-    print("| GET /%s p50 / p99 | %s |" % (path, " | ".join("%s / %s" % (x["p50"], x["p99"]) for x in w)))
+    print("| GET /%s p50 / p99 | %s |" % (path, " | ".join(
+        "%s / %s" % (x["p50"], x["p99"]) if x["total"] != "0" else "none answered in %s s" % seconds
+        for x in w)))
     print("| GET /%s requests/s (non-2xx; socket errors) | %s |" % (
         path, " | ".join("%s (%s; %s)" % (x["rps"], x["non2xx"], x["errors"]) for x in w)))
 floods = [wrk("%s-flood" % c) for c in cols[1:]]
