@@ -141,8 +141,9 @@ TEST(ApiRender, AFullRenderQueueAnswers503WithRetryAfter) {
     EXPECT_GE(retry, 1);
     EXPECT_LE(retry, 60);
   }
-  // One running and two waiting at least; every request answered one way or the other.
-  EXPECT_GE(ok, 3);
+  // Two waiting at least (three when the first had started before the third arrived); every
+  // request answered one way or the other.
+  EXPECT_GE(ok, 2);
   EXPECT_GE(busy, 1);
   EXPECT_EQ(ok + busy, kRequests);
   EXPECT_EQ(metric(h, "ptzcov_renders_refused_total"), busy);
