@@ -39,6 +39,8 @@ std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config
   c.username = config.user;
   c.password = config.password;
   c.profile_token = config.profile;
+  c.digest = config.digest == "sha256" ? onvif::DigestRequirement::kSha256
+                                       : onvif::DigestRequirement::kAny;
   // The sink is called on the thread calling the driver; daemon::log is safe from any thread.
   c.log = [prefix = config.id + ": "](onvif::LogLevel level, std::string_view message) {
     log(daemon_level(level), prefix + std::string(message));

@@ -105,7 +105,8 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
 bool CameraLink::same_connection(const CameraConfig& other) const {
   return config_.id == other.id && config_.driver == other.driver && config_.url == other.url &&
          config_.user == other.user && config_.password == other.password &&
-         config_.profile == other.profile && config_.fake == other.fake;
+         config_.profile == other.profile && config_.digest == other.digest &&
+         config_.fake == other.fake;
 }
 
 void CameraLink::update_config(CameraConfig config) {

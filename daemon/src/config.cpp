@@ -153,6 +153,17 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
   problems.check([&] { j.read_string("user", cam.user); });
   problems.check([&] { j.read_string("password", cam.password); });
   problems.check([&] { j.read_string("profile", cam.profile); });
+  problems.check([&] {
+    if (!j.find("digest")) return;
+    cam.digest = j.string("digest");
+    if (cam.digest != "any" && cam.digest != "sha256") {
+      throw ScenarioError(j.path_of("digest"),
+                          "must be \"any\" (the strongest HTTP Digest the camera offers, MD5 "
+                          "included) or \"sha256\" (only SHA-256 with qop=auth)");
+    }
+    if (cam.driver != "onvif")
+      throw ScenarioError(j.path_of("digest"), "only for \"driver\": \"onvif\"");
+  });
   problems.check([&] { j.read_positive("R", cam.params.R); });
   problems.check([&] { j.read_positive("kappa", cam.params.kappa); });
   problems.check([&] { j.read_positive("sigma", cam.params.sigma); });

@@ -161,6 +161,38 @@ TEST(Config, HttpsCameraUrlIsRefusedByTheCheck) {
   }
 }
 
+// "digest" picks the HTTP Digest an ONVIF camera's driver answers; anything else is named.
+TEST(Config, CameraDigestSettingIsAnyOrSha256) {
+  json c = valid();
+  EXPECT_EQ(daemon::parse_config(c).cameras[1].digest, "any");
+  c["cameras"][1]["digest"] = "sha256";
+  EXPECT_EQ(daemon::parse_config(c).cameras[1].digest, "sha256");
+  for (const json& bad : {json("md5"), json("SHA-256"), json(true)}) {
+    c["cameras"][1]["digest"] = bad;
+    try {
+      daemon::parse_config(c);
+      FAIL() << "accepted \"digest\": " << bad.dump();
+    } catch (const daemon::ConfigError& e) {
+      ASSERT_EQ(e.problems().size(), 1u) << e.what();
+      EXPECT_EQ(e.problems()[0].field, "cameras[1].digest");
+      EXPECT_NE(e.problems()[0].reason.find(bad.is_string() ? "\"sha256\"" : "expected a string"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  c["cameras"][1]["digest"] = "sha256";
+  c["cameras"][1]["driver"] = "fake";
+  c["cameras"][1].erase("url");
+  try {
+    daemon::parse_config(c);
+    FAIL() << "accepted \"digest\" on a fake camera";
+  } catch (const daemon::ConfigError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    EXPECT_EQ(e.problems()[0].field, "cameras[1].digest");
+    EXPECT_NE(e.problems()[0].reason.find("only for"), std::string::npos) << e.what();
+  }
+}
+
 // The api section's bounds are ApiConfig's own: the file check and the server (which extends the
 // struct) refuse the same values with the same field names.
 TEST(Config, ApiBoundsAreTheOptionsOwn) {

@@ -37,6 +37,16 @@ struct FakeCamera {
   std::function<std::optional<ServerReply>(const ServerRequest&)> hook;
   std::mutex mu;
   std::vector<std::string> created;  // WS-Security Created values seen
+  // The Digest challenge's nonce and, when set, the whole challenge sent instead of
+  // make_digest_challenge's (one with no qop, or none with SHA-256); both under mu.
+  std::string nonce = "fixednonce";
+  std::string challenge;
+
+  void offer_digest(std::string new_nonce, std::string new_challenge) {
+    std::lock_guard lock(mu);
+    nonce = std::move(new_nonce);
+    challenge = std::move(new_challenge);
+  }
 
   std::string fixture(const std::string& op) {
     if (bosch) {
@@ -66,14 +76,20 @@ struct FakeCamera {
   std::optional<ServerReply> check_auth(const ServerRequest& r) {
     if (auth == Auth::kDigest) {
       std::string error;
+      std::string current_nonce, current_challenge;
+      {
+        std::lock_guard lock(mu);
+        current_nonce = nonce;
+        current_challenge = challenge;
+      }
+      if (current_challenge.empty())
+        current_challenge = soap::make_digest_challenge("cam", current_nonce, algorithm, "opq");
       const auto a = soap::parse_digest_authorization(r.header("Authorization"), error);
-      if (!a || a->nonce != "fixednonce" ||
+      if (!a || a->nonce != current_nonce ||
           !soap::verify_digest_authorization(*a, r.method, password)) {
         ServerReply rep;
         rep.status = 401;
-        rep.headers = {{"WWW-Authenticate",
-                        "Basic realm=\"cam\", " +
-                            soap::make_digest_challenge("cam", "fixednonce", algorithm, "opq")},
+        rep.headers = {{"WWW-Authenticate", "Basic realm=\"cam\", " + current_challenge},
                        {"Content-Type", "text/html"}};
         rep.body = "<html><body>401 Unauthorized</body></html>";
         return rep;
@@ -128,9 +144,11 @@ struct Rig {
     auto c = cam;
     server = std::make_unique<TestServer>([c](const ServerRequest& r) { return (*c)(r); });
   }
-  OnvifCamera camera(std::string password = "secret", AuthPreference pref = AuthPreference::kAuto) {
+  OnvifCamera camera(std::string password = "secret", AuthPreference pref = AuthPreference::kAuto,
+                     DigestRequirement digest = DigestRequirement::kAny) {
     OnvifConfig cfg;
     cfg.auth = pref;
+    cfg.digest = digest;
     cfg.device_url = server->url();
     cfg.username = "admin";
     cfg.password = std::move(password);
@@ -491,4 +509,94 @@ TEST(OnvifCamera, RefusedUsernameTokenWithADigestChallengeFallsBackToDigest) {
   const auto s = cam.connect(in(5s));
   ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
+}
+
+// Challenges as cameras send them: Hikvision-style MD5 without an algorithm parameter, and an
+// old RFC 2069 camera with no qop at all.
+constexpr const char* kImplicitMd5 =
+    R"h(Digest realm="IP Camera(C2358)", qop="auth", nonce="md5nonce", stale="FALSE")h";
+constexpr const char* kMd5NoQop = R"(Digest realm="cam", nonce="md5nonce", algorithm=MD5)";
+constexpr const char* kSha256NoQop = R"(Digest realm="cam", nonce="shanonce", algorithm=SHA-256)";
+
+TEST(OnvifCamera, DefaultDigestStillAnswersMd5OnlyCameras) {
+  for (const char* challenge : {kImplicitMd5, kMd5NoQop}) {
+    Rig rig;
+    rig.cam->auth = Auth::kDigest;
+    rig.cam->offer_digest("md5nonce", challenge);
+    rig.start();
+    OnvifCamera cam = rig.camera("secret", AuthPreference::kDigest);
+    const auto s = cam.connect(in(5s));
+    ASSERT_TRUE(s.ok()) << challenge << ": " << s.message;
+    EXPECT_EQ(cam.auth_mode(), AuthMode::kDigest);
+    EXPECT_EQ(cam.digest_in_use(),
+              std::string(challenge) == kMd5NoQop ? "MD5 without qop" : "MD5 with qop=auth");
+    drivers::PtzReading r;
+    EXPECT_TRUE(cam.read(r, in(2s)).ok());
+  }
+}
+
+TEST(OnvifCamera, RequiredSha256RefusesWeakerChallengesAndSendsNoAnswer) {
+  struct Case {
+    const char* challenge;
+    const char* reason;
+  };
+  for (const Case c : {Case{kImplicitMd5, "MD5"}, Case{kMd5NoQop, "MD5"},
+                       Case{kSha256NoQop, "without qop=auth"}}) {
+    for (const auto pref : {AuthPreference::kAuto, AuthPreference::kDigest}) {
+      Rig rig;
+      rig.cam->auth = Auth::kDigest;
+      rig.cam->offer_digest(c.challenge == kSha256NoQop ? "shanonce" : "md5nonce", c.challenge);
+      rig.start();
+      OnvifCamera cam = rig.camera("secret", pref, DigestRequirement::kSha256);
+      const auto s = cam.connect(in(5s));
+      EXPECT_EQ(s.code, StatusCode::kAuthFailed) << c.challenge << ": " << s.message;
+      EXPECT_EQ(cam.failed_step(), "GetCapabilities");
+      EXPECT_NE(s.message.find(c.reason), std::string::npos) << s.message;
+      EXPECT_NE(s.message.find("\"digest\": \"sha256\""), std::string::npos) << s.message;
+      // Never answered: no Digest credentials went out at all.
+      for (const auto& r : rig.server->requests()) EXPECT_EQ(r.header("Authorization"), "");
+    }
+  }
+  // The strong setting takes what it asks for.
+  Rig rig;
+  rig.cam->auth = Auth::kDigest;
+  rig.cam->algorithm = soap::DigestAlgorithm::kSha256;
+  rig.start();
+  OnvifCamera cam = rig.camera("secret", AuthPreference::kAuto, DigestRequirement::kSha256);
+  const auto s = cam.connect(in(5s));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(cam.digest_in_use(), "SHA-256 with qop=auth");
+}
+
+TEST(OnvifCamera, ACameraThatOfferedSha256IsRefusedAWeakerChallengeLater) {
+  struct Case {
+    const char* later;
+    const char* reason;
+  };
+  for (const Case c : {Case{kImplicitMd5, "MD5"}, Case{kSha256NoQop, "SHA-256 without qop"}}) {
+    Rig rig;
+    rig.cam->auth = Auth::kDigest;
+    rig.cam->algorithm = soap::DigestAlgorithm::kSha256;
+    rig.start();
+    OnvifCamera cam = rig.camera();  // the default setting
+    ASSERT_TRUE(cam.connect(in(5s)).ok());
+    drivers::PtzReading r;
+    ASSERT_TRUE(cam.read(r, in(2s)).ok());
+    const std::size_t answered = rig.server->requests().size();
+    // Someone on the camera network now answers for it with a weaker challenge.
+    rig.cam->offer_digest(c.later == kSha256NoQop ? "shanonce" : "md5nonce", c.later);
+    const auto s = cam.read(r, in(2s));
+    EXPECT_EQ(s.code, StatusCode::kAuthFailed) << c.later << ": " << s.message;
+    EXPECT_NE(s.message.find("downgrade"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find(c.reason), std::string::npos) << s.message;
+    // The weaker challenge was not answered: after it, no request carried a new nonce.
+    const auto all = rig.server->requests();
+    for (std::size_t i = answered; i < all.size(); ++i) {
+      EXPECT_EQ(all[i].header("Authorization").find("md5nonce"), std::string::npos);
+      EXPECT_EQ(all[i].header("Authorization").find("shanonce"), std::string::npos);
+    }
+    // A fresh nonce of the same strength is answered again (only weaker ones are refused).
+    rig.cam->offer_digest("fresh", "");
+    EXPECT_TRUE(cam.read(r, in(2s)).ok());
+  }
 }

@@ -152,3 +152,44 @@ TEST(HttpDigest, ChallengesWithControlCharactersAreRefused) {
   EXPECT_FALSE(select_digest_challenge(*list, error));
   EXPECT_EQ(error, "Digest challenge contains control characters");
 }
+
+// The strength checks the driver's "digest" setting and downgrade detection rest on.
+TEST(HttpDigest, StrengthChecksNameWhatIsWeaker) {
+  std::string error;
+  const auto pick = [&](const char* header) {
+    const auto list = parse_www_authenticate(header, error);
+    EXPECT_TRUE(list) << error;
+    auto ch = select_digest_challenge(*list, error);
+    EXPECT_TRUE(ch) << error;
+    return *ch;
+  };
+  const DigestChallenge md5_implicit = pick(R"(Digest realm="cam", qop="auth", nonce="n")");
+  const DigestChallenge md5_no_qop = pick(R"(Digest realm="cam", nonce="n")");
+  const DigestChallenge sha_no_qop = pick(R"(Digest realm="cam", nonce="n", algorithm=SHA-256)");
+  const DigestChallenge sha_sess =
+      pick(R"(Digest realm="cam", qop="auth", nonce="n", algorithm=SHA-256-sess)");
+  EXPECT_EQ(describe_strength(md5_implicit), "MD5 with qop=auth");
+  EXPECT_EQ(describe_strength(md5_no_qop), "MD5 without qop");
+  EXPECT_EQ(describe_strength(sha_sess), "SHA-256-sess with qop=auth");
+
+  EXPECT_EQ(weaker_than_sha256_auth(md5_implicit), "the camera offers only MD5 Digest");
+  EXPECT_EQ(weaker_than_sha256_auth(sha_no_qop),
+            "the camera offers SHA-256 Digest without qop=auth");
+  EXPECT_EQ(weaker_than_sha256_auth(sha_sess), "");
+
+  EXPECT_EQ(digest_downgrade(sha_sess, md5_implicit),
+            "the camera offered Digest SHA-256-sess with qop=auth before and now offers only MD5 "
+            "with qop=auth");
+  EXPECT_NE(digest_downgrade(md5_implicit, md5_no_qop), "");  // lost qop=auth
+  EXPECT_NE(digest_downgrade(sha_sess, sha_no_qop), "");
+  EXPECT_EQ(digest_downgrade(md5_no_qop, md5_implicit), "");  // stronger is fine
+  EXPECT_EQ(digest_downgrade(md5_implicit, sha_sess), "");
+  EXPECT_EQ(digest_downgrade(sha_sess, sha_sess), "");
+
+  // Of two SHA-256 challenges the one with qop=auth is taken, whatever their order.
+  const DigestChallenge both =
+      pick(R"(Digest realm="a", nonce="x", algorithm=SHA-256, )"
+           R"(Digest realm="b", qop="auth", nonce="y", algorithm=SHA-256)");
+  EXPECT_TRUE(both.qop_auth);
+  EXPECT_EQ(both.realm, "b");
+}

@@ -32,7 +32,8 @@ Status make(StatusCode code, std::string message) {
 
 OnvifCamera::OnvifCamera(OnvifConfig config)
     : config_(std::move(config)),
-      soap_(config_.username, config_.password, config_.log, config_.limits, config_.auth) {
+      soap_(config_.username, config_.password, config_.log, config_.limits, config_.auth,
+            config_.digest) {
   if (auto u = parse_url(config_.device_url, url_error_)) device_url_ = *u;
 }
 

@@ -61,13 +61,28 @@ const char* to_string(AuthMode m) noexcept {
   return "unknown";
 }
 
+const char* to_string(DigestRequirement r) noexcept {
+  switch (r) {
+    case DigestRequirement::kAny:
+      return "any";
+    case DigestRequirement::kSha256:
+      return "sha256";
+  }
+  return "any";
+}
+
 SoapClient::SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits,
-                       AuthPreference preference)
+                       AuthPreference preference, DigestRequirement digest)
     : username_(std::move(username)),
       password_(std::move(password)),
       log_(std::move(log)),
       http_(limits),
-      preference_(preference) {}
+      preference_(preference),
+      digest_requirement_(digest) {}
+
+std::string SoapClient::digest_in_use() const {
+  return challenge_ ? soap::describe_strength(*challenge_) : std::string();
+}
 
 void SoapClient::log(LogLevel level, std::string_view message) const {
   if (log_) log_(level, message);
@@ -95,6 +110,22 @@ bool SoapClient::take_challenge(const HttpResponse& r, std::string& error) {
   if (!list) return false;
   auto ch = soap::select_digest_challenge(*list, error);
   if (!ch) return false;
+  if (digest_requirement_ == DigestRequirement::kSha256) {
+    if (const std::string weak = soap::weaker_than_sha256_auth(*ch); !weak.empty()) {
+      error = "refusing HTTP Digest: " + weak +
+              ", and this camera's \"digest\": \"sha256\" requires SHA-256 with qop=auth";
+      return false;
+    }
+  }
+  if (strongest_offered_) {
+    if (const std::string down = soap::digest_downgrade(*strongest_offered_, *ch); !down.empty()) {
+      error = "refusing HTTP Digest: " + down +
+              ": a downgrade, possibly forged by someone on the camera network";
+      return false;
+    }
+  }
+  // Never weaker than before (refused above), so this one is now the strongest seen.
+  strongest_offered_ = *ch;
   challenge_ = std::move(ch);
   nc_ = 0;
   return true;
@@ -142,6 +173,7 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
   // A 401 with a Digest challenge: answer it (again, if our nonce went stale), resending the
   // full body. Two rounds at most, so a camera that keeps refusing cannot loop us. A refused
   // UsernameToken that comes with a Digest challenge gets one digest-only retry.
+  std::string refused;  // why a challenge went unanswered, for the error
   for (int round = 0; round < 2 && r.ok() && have_credentials; ++round) {
     const bool challenged = r.response.status == 401;
     const bool wsse_refused = wsse && !digest && r.response.status != 401 &&
@@ -149,7 +181,10 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
                               r.response.status >= 400;
     if (!challenged && !wsse_refused) break;
     std::string why;
-    if (!take_challenge(r.response, why)) break;
+    if (!take_challenge(r.response, why)) {
+      refused = std::move(why);
+      break;
+    }
     if (wsse_refused) {
       wsse = false;
       wsse_refused_ = true;  // remembered: this camera wants Digest alone
@@ -185,11 +220,13 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
                            : "none sent") +
                    ")";
     }
+    if (!refused.empty()) s.message += "; " + refused;
   } else if (http == 401) {
     s.code = StatusCode::kAuthFailed;
-    s.message =
-        op + ": HTTP 401 " +
-        (digest ? "after answering the Digest challenge" : "and no Digest challenge we can answer");
+    s.message = op + ": HTTP 401 " +
+                (digest && refused.empty() ? "after answering the Digest challenge"
+                                           : "and no Digest challenge we can answer") +
+                (refused.empty() ? "" : " (" + refused + ")");
   } else if (http < 200 || http > 299) {
     s.code = StatusCode::kHttpError;
     s.message =
@@ -202,7 +239,10 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
   } else {
     if (authenticate && have_credentials) {
       const AuthMode now = digest ? AuthMode::kDigest : AuthMode::kWsse;
-      if (now != mode_) log(LogLevel::kInfo, std::string("authenticated with ") + to_string(now));
+      if (now != mode_) {
+        log(LogLevel::kInfo, std::string("authenticated with ") + to_string(now) +
+                                 (digest ? " (" + digest_in_use() + ")" : std::string()));
+      }
       mode_ = now;
     }
     return Status::Ok();
@@ -213,10 +253,14 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
 
 Status SoapClient::get(const Url& url, HttpResponse& out, drivers::Deadline deadline) {
   HttpResult r = send(url, "GET", "", "", deadline, challenge_.has_value());
+  std::string refused;
   for (int round = 0; round < 2 && r.ok() && r.response.status == 401 && !username_.empty();
        ++round) {
     std::string why;
-    if (!take_challenge(r.response, why)) break;
+    if (!take_challenge(r.response, why)) {
+      refused = std::move(why);
+      break;
+    }
     r = send(url, "GET", "", "", deadline, true);
   }
   if (!r.ok()) {
@@ -226,7 +270,8 @@ Status SoapClient::get(const Url& url, HttpResponse& out, drivers::Deadline dead
   }
   out = std::move(r.response);
   if (out.status == 401) {
-    Status s = make(StatusCode::kAuthFailed, "snapshot GET: HTTP 401", 401);
+    Status s = make(StatusCode::kAuthFailed,
+                    "snapshot GET: HTTP 401" + (refused.empty() ? "" : " (" + refused + ")"), 401);
     log(LogLevel::kWarning, s.message);
     return s;
   }

@@ -147,6 +147,10 @@ bool is_sess(DigestAlgorithm a) {
   return a == DigestAlgorithm::kMd5Sess || a == DigestAlgorithm::kSha256Sess;
 }
 
+bool is_sha256(DigestAlgorithm a) {
+  return a == DigestAlgorithm::kSha256 || a == DigestAlgorithm::kSha256Sess;
+}
+
 // Header values are quoted-strings: escape the two characters that need it.
 std::string quote(std::string_view s) {
   std::string out = "\"";
@@ -251,8 +255,8 @@ std::optional<DigestAlgorithm> parse_digest_algorithm(std::string_view name) noe
 std::optional<DigestChallenge> select_digest_challenge(const std::vector<AuthChallenge>& challenges,
                                                        std::string& error) {
   std::optional<DigestChallenge> best;
-  auto rank = [](DigestAlgorithm a) {
-    return (a == DigestAlgorithm::kSha256 || a == DigestAlgorithm::kSha256Sess) ? 2 : 1;
+  auto rank = [](const DigestChallenge& d) {
+    return 2 * (is_sha256(d.algorithm) ? 1 : 0) + (d.qop_auth ? 1 : 0);
   };
   error = "no Digest challenge we can answer";
   for (const auto& ch : challenges) {
@@ -294,10 +298,31 @@ std::optional<DigestChallenge> select_digest_challenge(const std::vector<AuthCha
       error = "Digest challenge contains control characters";
       continue;
     }
-    if (!best || rank(d.algorithm) > rank(best->algorithm)) best = std::move(d);
+    if (!best || rank(d) > rank(*best)) best = std::move(d);
   }
   if (best) error.clear();
   return best;
+}
+
+std::string describe_strength(const DigestChallenge& c) {
+  return std::string(to_string(c.algorithm)) + (c.qop_auth ? " with qop=auth" : " without qop");
+}
+
+std::string weaker_than_sha256_auth(const DigestChallenge& c) {
+  if (!is_sha256(c.algorithm)) {
+    return "the camera offers only " + std::string(to_string(c.algorithm)) + " Digest";
+  }
+  if (!c.qop_auth)
+    return "the camera offers " + std::string(to_string(c.algorithm)) + " Digest without qop=auth";
+  return {};
+}
+
+std::string digest_downgrade(const DigestChallenge& before, const DigestChallenge& later) {
+  const bool weaker_algorithm = is_sha256(before.algorithm) && !is_sha256(later.algorithm);
+  const bool lost_qop = before.qop_auth && !later.qop_auth;
+  if (!weaker_algorithm && !lost_qop) return {};
+  return "the camera offered Digest " + describe_strength(before) + " before and now offers only " +
+         describe_strength(later);
 }
 
 std::string digest_response(DigestAlgorithm algorithm, std::string_view username,

@@ -23,8 +23,11 @@ struct CameraConfig {
   std::string driver = "onvif";  // "onvif", or "fake": in-process, no url or credentials
   std::string url;  // the device service, e.g. http://127.0.0.1:8081/onvif/device_service
   std::string user;
-  std::string password;              // never returned by the API
-  std::string profile;               // media profile token; empty: the first with PTZ
+  std::string password;  // never returned by the API
+  std::string profile;   // media profile token; empty: the first with PTZ
+  // HTTP Digest answered: "any" (the strongest offered; MD5 too) or "sha256" (only SHA-256 with
+  // qop=auth). Either way a weaker challenge than the camera offered before is refused.
+  std::string digest = "any";
   fake::Options fake;                // the fake driver's device (fake_options.hpp)
   drivers::Calibration calibration;  // holds the position
   coverage::SensingParams params;    // the model's unless the camera overrides R/kappa/sigma/lambda

@@ -19,6 +19,7 @@ struct OnvifConfig {
   std::string password;
   std::string profile_token;  // empty = first profile with a PTZ configuration
   AuthPreference auth = AuthPreference::kAuto;
+  DigestRequirement digest = DigestRequirement::kAny;
   LogSink log;
   HttpLimits limits;
 };
@@ -45,6 +46,7 @@ class OnvifCamera final : public drivers::PtzCamera {
   const Url& media_url() const noexcept { return media_url_; }
   const Url& ptz_url() const noexcept { return ptz_url_; }
   AuthMode auth_mode() const noexcept { return soap_.auth_mode(); }
+  std::string digest_in_use() const { return soap_.digest_in_use(); }  // "" without Digest
   // The connect() step that failed last ("GetProfiles", ...), empty after success.
   const std::string& failed_step() const noexcept { return failed_step_; }
 

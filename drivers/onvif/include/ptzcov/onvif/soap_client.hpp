@@ -28,10 +28,19 @@ const char* to_string(AuthMode m) noexcept;
 // UsernameToken (for cameras whose WS-Security check is broken, e.g. by clock trouble).
 enum class AuthPreference { kAuto, kDigest };
 
+// Which HTTP Digest challenges are answered. Either way a camera that once offered SHA-256 (or
+// qop=auth) is refused a later weaker challenge: only someone between us and the camera gains
+// from a downgrade. kAny: the strongest the camera offers, MD5 and no-qop included (what most
+// cameras offer). kSha256: only SHA-256 (or SHA-256-sess) with qop=auth; anything else is
+// refused before a response is computed, so nothing crackable is ever sent.
+enum class DigestRequirement { kAny, kSha256 };
+const char* to_string(DigestRequirement r) noexcept;
+
 class SoapClient {
  public:
   SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits = {},
-             AuthPreference preference = AuthPreference::kAuto);
+             AuthPreference preference = AuthPreference::kAuto,
+             DigestRequirement digest = DigestRequirement::kAny);
 
   // POSTs a SOAP 1.2 request. `authenticate` false sends no credentials unless the camera
   // demands HTTP Digest. On kOk, `out` holds the parsed envelope.
@@ -47,11 +56,15 @@ class SoapClient {
   std::chrono::system_clock::time_point camera_now() const;
 
   AuthMode auth_mode() const noexcept { return mode_; }
+  // The Digest challenge being answered ("SHA-256 with qop=auth"); empty before any.
+  std::string digest_in_use() const;
   void log(LogLevel level, std::string_view message) const;
 
  private:
   HttpResult send(const Url& url, const std::string& method, const std::string& body,
                   std::string_view content_type, drivers::Deadline deadline, bool use_digest);
+  // Takes the response's Digest challenge for the next requests; false (and why) when there is
+  // none we can answer or it is one this client refuses (weaker than required or than before).
   bool take_challenge(const HttpResponse& r, std::string& error);
 
   std::string username_;
@@ -59,6 +72,9 @@ class SoapClient {
   LogSink log_;
   HttpClient http_;
   AuthPreference preference_;
+  DigestRequirement digest_requirement_;
+  // The strongest challenge this camera has offered: a weaker one later is refused.
+  std::optional<soap::DigestChallenge> strongest_offered_;
   AuthMode mode_ = AuthMode::kUnknown;
   bool wsse_refused_ = false;
   std::optional<soap::DigestChallenge> challenge_;

@@ -37,9 +37,19 @@ struct DigestChallenge {
   bool stale = false;
 };
 
-// Picks the strongest Digest challenge we can answer (SHA-256 over MD5); nullopt if none.
+// Picks the strongest Digest challenge we can answer (SHA-256 over MD5, then qop=auth over
+// none); nullopt if none.
 std::optional<DigestChallenge> select_digest_challenge(const std::vector<AuthChallenge>& challenges,
                                                        std::string& error);
+
+// A challenge's strength as people read it: "MD5 without qop", "SHA-256 with qop=auth".
+std::string describe_strength(const DigestChallenge& challenge);
+// Why `challenge` is weaker than SHA-256 (or SHA-256-sess) with qop=auth, RFC 7616's strong form
+// (MD5 is broken, and without qop the client's cnonce is not in the hash); empty when it is not.
+std::string weaker_than_sha256_auth(const DigestChallenge& challenge);
+// Why `later` is weaker than `before` from the same server (MD5 after SHA-256, no qop after
+// qop=auth): what a man in the middle who strips the stronger challenges achieves. Empty if not.
+std::string digest_downgrade(const DigestChallenge& before, const DigestChallenge& later);
 
 // The hex "response" value (RFC 7616 3.4.1). For qop=auth pass nc as "00000001" etc.
 std::string digest_response(DigestAlgorithm algorithm, std::string_view username,
