@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets in fuzz/ with clang and runs each for SECONDS (default 20),
-# seeded from the shared ONVIF fixtures. Exits non-zero if any target finds a crash.
+# Builds the libFuzzer targets in fuzz/ with clang and runs each for SECONDS (default 20):
+# the SOAP and Digest parsers seeded from the shared ONVIF fixtures, the API request path from
+# fuzz/corpus/api_request (with fuzz/api_request.dict). Exits non-zero if any target finds a crash.
 set -euo pipefail
 secs="${1:-20}"
 if ! [[ "$secs" =~ ^[0-9]+$ ]] || [ "$secs" -lt 1 ]; then
@@ -37,17 +38,22 @@ Digest username="Mufasa", realm="testrealm@host.com", nonce="dcd98b7102dd2f0e8b1
 SEEDS
 
 status=0
-for target in fuzz_soap_response fuzz_digest_challenge; do
+for target in fuzz_soap_response fuzz_digest_challenge fuzz_api_request; do
+  extra=()
   case "$target" in
     fuzz_soap_response) seed="$seeds/soap" ;;
-    *) seed="$seeds/digest" ;;
+    fuzz_digest_challenge) seed="$seeds/digest" ;;
+    fuzz_api_request)
+      seed="$root/fuzz/corpus/api_request"
+      extra=(-dict="$root/fuzz/api_request.dict")
+      ;;
   esac
   corpus="$build/corpus/$target"
   mkdir -p "$corpus" "$build/crashes"
   echo "== $target for ${secs}s"
   if ! "$build/$target" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-      -print_final_stats=1 -artifact_prefix="$build/crashes/$target-" "$corpus" "$seed" \
-      2>"$build/$target.log"; then
+      -print_final_stats=1 -artifact_prefix="$build/crashes/$target-" "${extra[@]}" "$corpus" \
+      "$seed" 2>"$build/$target.log"; then
     echo "!! $target failed; see $build/$target.log and $build/crashes/" >&2
     tail -n 40 "$build/$target.log" >&2
     status=1
