@@ -18,6 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       // What we send must parse back and verify: a cheap round-trip oracle.
       const auto parsed = parse_digest_authorization(auth, error);
       if (!parsed || !verify_digest_authorization(*parsed, "POST", "pw")) __builtin_trap();
+      // A challenge is never a downgrade of itself; anything but MD5 without qop is one to that.
+      if (!digest_downgrade(*ch, *ch).empty()) __builtin_trap();
+      DigestChallenge weakest = *ch;
+      weakest.algorithm = DigestAlgorithm::kMd5;
+      weakest.qop_auth = false;
+      const bool is_weakest =
+          weaker_than_sha256_auth(*ch).find("MD5") != std::string::npos && !ch->qop_auth;
+      if (digest_downgrade(*ch, weakest).empty() != is_weakest) __builtin_trap();
     }
   }
   if (const auto a = parse_digest_authorization(header, error)) {
