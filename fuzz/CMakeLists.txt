@@ -64,6 +64,7 @@ add_custom_command(
 add_library(fuzz_api_router STATIC
   ${_root}/api/src/router.cpp ${_root}/api/src/url.cpp ${_root}/api/src/auth.cpp
   ${_root}/api/src/static_files.cpp ${_root}/api/src/metrics.cpp ${_root}/api/src/errors.cpp
+  ${_root}/api/src/render_queue.cpp
   ${_openapi_cpp})
 target_include_directories(fuzz_api_router PUBLIC ${_root}/api/src ${_root}/api/include)
 target_link_libraries(fuzz_api_router PUBLIC ptzcov_daemon PRIVATE ptzcov_flags ptzcov_fields)

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -34,11 +35,13 @@
 #include "message.hpp"
 #include "metrics.hpp"
 #include "ptzcov/api/routes.hpp"
+#include "ptzcov/api/server.hpp"
 #include "ptzcov/daemon/camera_factory.hpp"
 #include "ptzcov/daemon/config.hpp"
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/service.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
+#include "render_queue.hpp"
 #include "router.hpp"
 #include "url.hpp"
 
@@ -105,6 +108,8 @@ struct World {
   std::string web_root;
   json site = json::parse(kSite);
   api::ServerStats stats;
+  // The server's render capacity: /coverage's work runs there, as in ptzcovd.
+  api::RenderQueue renders{api::ServerOptions{}.render_threads, api::ServerOptions{}.render_queue};
   // Has run one iteration (so GET /coverage renders) and is stopped; only GETs reach it, so it
   // never changes and every input sees the same thing.
   std::unique_ptr<daemon::Service> warm;
@@ -203,7 +208,16 @@ api::Response answer(const api::Router& router, const http::request<http::string
   r.authorization = std::string(req[http::field::authorization]);
   r.content_type = std::string(req[http::field::content_type]);
   r.body = req.body();
-  return router.handle(r);
+  // The reply comes before handle() returns, or from a render thread for /coverage.
+  std::promise<api::Response> answered;
+  auto response = answered.get_future();
+  router.handle(r, [&answered](api::Response res) { answered.set_value(std::move(res)); });
+  return response.get();
+}
+
+std::unique_ptr<api::Router> router_for(daemon::Service& service) {
+  return std::make_unique<api::Router>(service, world->web_root, world->stats, world->renders,
+                                       api::ServerOptions{}.max_raster_cells);
 }
 
 }  // namespace
@@ -226,7 +240,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   });
   world->warm = std::make_unique<daemon::Service>(world->site, service_options());
   run_one_iteration(*world->warm);
-  world->warm_router = std::make_unique<api::Router>(*world->warm, world->web_root, world->stats);
+  world->warm_router = router_for(*world->warm);
   return 0;
 }
 
@@ -246,7 +260,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::unique_ptr<api::Router> fresh_router;
   if (!reads_only) {
     fresh = std::make_unique<daemon::Service>(world->site, service_options());
-    fresh_router = std::make_unique<api::Router>(*fresh, world->web_root, world->stats);
+    fresh_router = router_for(*fresh);
   }
   const api::Router& router = reads_only ? *world->warm_router : *fresh_router;
 
