@@ -86,11 +86,13 @@ TEST(PtzcovdConnections, OnePeersHalfSentHeadsDoNotLockOtherPeersOut) {
   ASSERT_EQ(get_from(daemon.port(), "127.0.0.2", "/api/v1/metrics", &metrics, test::kViewerToken),
             200)
       << metrics;
-  // At most 32 of the 256 are held (plus this request's own connection), the rest refused.
+  // At most 32 of the 256 are held, the rest refused. 127.0.0.2's own connections may count too:
+  // this request's, and the two /health ones, which the server may still be closing (its close
+  // is asynchronous to the client's).
   std::smatch m;
   ASSERT_TRUE(std::regex_search(metrics, m, std::regex("\nptzcov_http_connections ([0-9]+)\n")))
       << metrics;
-  EXPECT_LE(std::stoi(m[1]), 33) << metrics;
+  EXPECT_LE(std::stoi(m[1]), 32 + 3) << metrics;
   ASSERT_TRUE(std::regex_search(metrics, m,
                                 std::regex("\nptzcov_http_connections_refused_total ([0-9]+)\n")))
       << metrics;
