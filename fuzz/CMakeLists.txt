@@ -66,7 +66,13 @@ add_library(fuzz_api_router STATIC
   ${_root}/api/src/static_files.cpp ${_root}/api/src/metrics.cpp ${_root}/api/src/errors.cpp
   ${_root}/api/src/render_queue.cpp
   ${_openapi_cpp})
-target_include_directories(fuzz_api_router PUBLIC ${_root}/api/src ${_root}/api/include)
+# api::ServerOptions (the server's defaults the fuzzer runs with) includes the generated install
+# paths; the fuzzer serves its own web root, so any value does.
+set(PTZCOV_INSTALL_FULL_WEBDIR ${CMAKE_CURRENT_BINARY_DIR}/no-web)
+configure_file(${_root}/api/cmake/install_dirs.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/ptzcov/api/install_dirs.hpp @ONLY)
+target_include_directories(fuzz_api_router PUBLIC ${_root}/api/src ${_root}/api/include
+                                                  ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(fuzz_api_router PUBLIC ptzcov_daemon PRIVATE ptzcov_flags ptzcov_fields)
 
 add_executable(fuzz_api_request fuzz_api_request.cpp)
