@@ -8,39 +8,10 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-30}
-"$root/scripts/install-deps.sh"
-build=${PTZCOV_BUILD_DIR:-$root/build}
-# The README's build (RelWithDebInfo: -O2 -g), so the figures are those of what users run.
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=${PTZCOV_BUILD_TYPE:-RelWithDebInfo} > /dev/null
-cmake --build "$build" -j 2 --target ptzcov ptzcovd ws_load > /dev/null
-tmp=$(mktemp -d)
-base=$((30000 + RANDOM % 20000))
-port=$((base + 10))
-cleanup() {
-  kill "${daemon:-}" "${camsim:-}" "${wsload:-}" 2> /dev/null || true
-  wait 2> /dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-"$build/tools/ptzcov/ptzcov" camsim "$root/config/demo-scene.json" --port-base $base > "$tmp/camsim.log" 2>&1 &
-camsim=$!
-for _ in $(seq 100); do grep -q "camsim: ready" "$tmp/camsim.log" && break; sleep 0.1; done
-"$build/tools/ptzcov/ptzcov" camsim "$root/config/demo-scene.json" --port-base $base --print-config |
-  /usr/bin/python3 -c 'import json, sys; d = json.load(sys.stdin); d["loop"] = {"rest_poll_s": 0.05}; d["api"] = {"max_connections_per_peer": 256}; print(json.dumps(d))' > "$tmp/config.json"
-token=$(head -c 18 /dev/urandom | base64 | tr '+/' '-_')
-echo "viewer $token" > "$tmp/tokens.txt"
-"$build/tools/ptzcovd/ptzcovd" --config "$tmp/config.json" --state-dir "$tmp/state" \
-  --listen 127.0.0.1:$port --token-file "$tmp/tokens.txt" 2> "$tmp/ptzcovd.log" &
-daemon=$!
-for _ in $(seq 100); do grep -q "listening on" "$tmp/ptzcovd.log" && break; sleep 0.1; done
-auth="Authorization: Bearer $token"
+source "$root/scripts/bench-daemon.sh"
 iterations() {
-  curl -sf -H "$auth" "http://127.0.0.1:$port/api/v1/metrics" | awk '$1 == "ptzcov_iterations_total" { print $2 }'
+  curl -sf -H "$auth" "$url/metrics" | awk '$1 == "ptzcov_iterations_total" { print $2 }'
 }
-for _ in $(seq 300); do
-  curl -sf -H "$auth" "http://127.0.0.1:$port/api/v1/state" | grep -q '"converged":true' && break
-  sleep 0.1
-done
 rate() {  # iterations per second over $1 seconds
   local a b
   a=$(iterations); sleep "$1"; b=$(iterations)
@@ -51,7 +22,7 @@ idle=$(rate 10)
 wsload=$!
 sleep 1
 a=$(iterations); t0=$(date +%s.%N)
-wrk -t2 -c32 -d${seconds}s --latency -H "$auth" "http://127.0.0.1:$port/api/v1/state" > "$tmp/wrk.txt"
+wrk -t2 -c32 -d${seconds}s --latency -H "$auth" "$url/state" > "$tmp/wrk.txt"
 b=$(iterations); t1=$(date +%s.%N)
 wait $wsload || true
 wsload=
