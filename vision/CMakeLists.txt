@@ -1,6 +1,7 @@
 # ptzcov_vision: snapshots to tags. Decoding with limits (OpenCV), AprilTag detection and pose
 # (apriltag), localisation in the site frame through the calibration, and fusion of sightings.
-# Depends on the calibration (ptzcov_camera), never on a driver or the daemon.
+# Depends on the calibration (ptzcov_camera), never on a driver or the daemon. Debian ships the
+# library's matd_* (used by the pose) in apriltag-utils.
 if(NOT TARGET apriltag::apriltag)
   find_package(apriltag REQUIRED)
   set_target_properties(apriltag::apriltag apriltag::apriltag-utils PROPERTIES IMPORTED_GLOBAL TRUE)
@@ -11,9 +12,11 @@ add_library(ptzcov_vision STATIC
   src/detector.cpp
   src/tag_pose.cpp
   src/localise.cpp
-  src/fusion.cpp)
+  src/fusion.cpp
+  src/view.cpp
+  src/tag_book.cpp)
 target_include_directories(ptzcov_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ptzcov_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_vision
   PUBLIC ptzcov_flags ptzcov_camera Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE apriltag::apriltag Threads::Threads)
+  PRIVATE apriltag::apriltag apriltag::apriltag-utils Threads::Threads)

@@ -17,7 +17,9 @@ constexpr Command kCommands[] = {
     {"simulate", ptzcov::cli::run_simulate,
      "run a coverage law offline on a scenario, print the trajectory, render PNGs"},
     {"camsim", ptzcov::cli::run_camsim, "serve a scene's simulated ONVIF PTZ cameras on loopback"},
-    {"probe", ptzcov::cli::run_probe, "query one ONVIF camera: device, profiles, PTZ ranges, status"},
+    {"probe", ptzcov::cli::run_probe,
+     "query one ONVIF camera: device, profiles, PTZ ranges, status"},
+    {"detect", ptzcov::cli::run_detect, "detect AprilTags in images, with their poses"},
 };
 
 void print_usage(std::FILE* out) {

@@ -23,6 +23,7 @@ Sighting locate(const Detection& d, double tag_size, const drivers::Calibration&
   Sighting s;
   s.family = d.family;
   s.id = d.id;
+  s.size_m = tag_size;
   s.position = cal.position + optical * pose.t;
   s.rotation = optical * pose.R;
   s.distance_m = pose.t.norm();

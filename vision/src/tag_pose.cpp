@@ -1,7 +1,15 @@
 // Delegates to apriltag_pose.h's estimate_tag_pose on a detection rebuilt from ours.
+//
+// Debian's libapriltag exports estimate_tag_pose but none of the matd_* functions, so the
+// homography it reads is allocated here in the library's own layout (a matd_t with its data
+// inline, as matd_create callocs it), and the pose it returns is released with free(), which is
+// all matd_destroy does.
 #include "ptzcov/vision/tag_pose.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <stdexcept>
 
 #include <apriltag/apriltag.h>
@@ -15,6 +23,19 @@ bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
 
+struct FreeMatd {
+  void operator()(matd_t* m) const noexcept { std::free(m); }
+};
+using MatdPtr = std::unique_ptr<matd_t, FreeMatd>;
+
+MatdPtr make_matd(unsigned rows, unsigned cols) {
+  auto* m = static_cast<matd_t*>(std::calloc(1, sizeof(matd_t) + sizeof(double) * rows * cols));
+  if (m == nullptr) throw std::bad_alloc();
+  m->nrows = rows;
+  m->ncols = cols;
+  return MatdPtr(m);
+}
+
 }  // namespace
 
 TagPose estimate_pose(const Detection& d, const Intrinsics& k, double tag_size) {
@@ -26,7 +47,8 @@ TagPose estimate_pose(const Detection& d, const Intrinsics& k, double tag_size) 
   det.id = d.id;
   det.hamming = d.hamming;
   det.decision_margin = static_cast<float>(d.decision_margin);
-  det.H = matd_create(3, 3);
+  const MatdPtr h = make_matd(3, 3);
+  det.H = h.get();
   for (unsigned r = 0; r < 3; ++r) {
     for (unsigned c = 0; c < 3; ++c) MATD_EL(det.H, r, c) = d.homography(r, c);
   }
@@ -40,15 +62,13 @@ TagPose estimate_pose(const Detection& d, const Intrinsics& k, double tag_size) 
   apriltag_pose_t pose{nullptr, nullptr};
   TagPose out;
   out.error = estimate_tag_pose(&info, &pose);
-  matd_destroy(det.H);
+  const MatdPtr owned_r(pose.R), owned_t(pose.t);
   if (pose.R != nullptr && pose.t != nullptr) {
     for (unsigned r = 0; r < 3; ++r) {
       for (unsigned c = 0; c < 3; ++c) out.R(r, c) = MATD_EL(pose.R, r, c);
       out.t[r] = MATD_EL(pose.t, r, 0);
     }
   }
-  if (pose.R != nullptr) matd_destroy(pose.R);
-  if (pose.t != nullptr) matd_destroy(pose.t);
   return out;
 }
 

@@ -31,7 +31,8 @@ struct LocaliseOptions {
 struct Sighting {
   std::string family;
   int id = 0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // tag centre, site frame (m)
+  double size_m = 0.0;                                 // the tag size the pose was computed with
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // tag centre, site frame (m)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // library tag frame -> site
   double sigma_m = 0.0;                                    // predicted 1-sigma position error (m)
   double distance_m = 0.0;                                 // camera to tag
