@@ -8,7 +8,8 @@ add_library(ptzcov_camera
   src/calibration_json.cpp
   src/calibration_fit.cpp
   src/motion.cpp
-  src/settle.cpp)
+  src/settle.cpp
+  src/snapshot_at_rest.cpp)
 target_include_directories(ptzcov_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptzcov_camera PUBLIC ptzcov_flags ptzcov_fields Eigen3::Eigen nlohmann_json::nlohmann_json)
 

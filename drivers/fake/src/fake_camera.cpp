@@ -105,10 +105,16 @@ Status FakeCamera::stop(drivers::Deadline) {
   return Status::Ok();
 }
 
-Status FakeCamera::snapshot(std::vector<std::uint8_t>&, drivers::Deadline) {
+Status FakeCamera::snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline) {
   std::unique_lock lock(mutex_);
   if (Status s = enter(Operation::kSnapshot, calls_.snapshots, lock); !s.ok()) return s;
-  return make(StatusCode::kUnsupported, "fake snapshot: the fake driver renders no images");
+  if (!setup_.snapshot) {
+    return make(StatusCode::kUnsupported, "fake snapshot: this fake camera renders no images");
+  }
+  const drivers::NativePose at = motion_.position(now_());
+  lock.unlock();  // rendering takes a while; the head goes on moving meanwhile
+  jpeg = setup_.snapshot(at);
+  return Status::Ok();
 }
 
 void FakeCamera::set_faults(Faults faults) {

@@ -5,6 +5,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -44,6 +45,9 @@ struct Setup {
   drivers::Motion::Speeds speeds;  // native units per second
   drivers::DeviceInfo device;
   Faults faults;  // from the start
+  // What a snapshot shows at the head's pose at that instant (moving or not), e.g. camsim's
+  // render, so that in-process tests can run tag detection; empty: snapshots are kUnsupported.
+  std::function<std::vector<std::uint8_t>(const drivers::NativePose&)> snapshot;
 };
 
 // Calls made so far, failed ones included.
@@ -64,7 +68,7 @@ class FakeCamera final : public drivers::PtzCamera {
   drivers::Status absolute_move(const drivers::MoveRequest& move,
                                 drivers::Deadline deadline) override;
   drivers::Status stop(drivers::Deadline deadline) override;
-  // The fake renders no images: kUnsupported.
+  // Setup::snapshot at the current position, or kUnsupported without one.
   drivers::Status snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) override;
   const drivers::DeviceInfo& device_info() const override { return setup_.device; }
   const drivers::PtzRanges& ranges() const override { return setup_.ranges; }
