@@ -10,3 +10,9 @@ if(PTZCOV_BUILD_API)
   add_executable(ws_load ws_load.cpp)
   target_link_libraries(ws_load PRIVATE ptzcov_flags Boost::headers Threads::Threads)
 endif()
+
+# A snapshot through decoding and tag detection (what the daemon's detection workers do).
+add_executable(vision_bench vision_bench.cpp)
+target_link_libraries(vision_bench PRIVATE ptzcov_flags ptzcov_vision ptzcov_camsim benchmark::benchmark)
+target_compile_definitions(vision_bench PRIVATE
+  PTZCOV_DEMO_SCENE="${PROJECT_SOURCE_DIR}/config/demo-scene.json")

@@ -49,7 +49,7 @@ endforeach()
 # follows their sources without a second list to keep up to date.
 add_compile_options(-fsanitize=fuzzer-no-link)
 foreach(_dir coverage fields scenario render drivers/camera drivers/fake drivers/soap drivers/onvif
-             daemon)
+             daemon vision)
   add_subdirectory(${_root}/${_dir} ${CMAKE_CURRENT_BINARY_DIR}/lib/${_dir})
 endforeach()
 # The router and what it calls, without the Beast session/listener/server sources (the slowest
@@ -78,3 +78,8 @@ target_link_libraries(fuzz_api_router PUBLIC ptzcov_daemon PRIVATE ptzcov_flags 
 add_executable(fuzz_api_request fuzz_api_request.cpp)
 target_link_libraries(fuzz_api_request PRIVATE fuzz_api_router ptzcov_flags Boost::headers)
 target_link_options(fuzz_api_request PRIVATE -fsanitize=fuzzer)
+
+# Snapshots: decoding, detection and localisation (the vision library, instrumented above).
+add_executable(fuzz_snapshot_detect fuzz_snapshot_detect.cpp)
+target_link_libraries(fuzz_snapshot_detect PRIVATE ptzcov_vision ptzcov_flags)
+target_link_options(fuzz_snapshot_detect PRIVATE -fsanitize=fuzzer)

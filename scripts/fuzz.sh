@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets in fuzz/ with clang and runs each for SECONDS (default 20):
 # the SOAP and Digest parsers seeded from the shared ONVIF fixtures, the API request path from
-# fuzz/corpus/api_request (with fuzz/api_request.dict). Exits non-zero if any target finds a crash.
+# fuzz/corpus/api_request (with fuzz/api_request.dict), snapshot decoding and tag detection from
+# the AprilTag photos and fuzz/corpus/snapshot. Exits non-zero if any target finds a crash.
 set -euo pipefail
 secs="${1:-20}"
 if ! [[ "$secs" =~ ^[0-9]+$ ]] || [ "$secs" -lt 1 ]; then
@@ -38,8 +39,9 @@ Digest username="Mufasa", realm="testrealm@host.com", nonce="dcd98b7102dd2f0e8b1
 SEEDS
 
 status=0
-for target in fuzz_soap_response fuzz_digest_challenge fuzz_api_request; do
+for target in fuzz_soap_response fuzz_digest_challenge fuzz_api_request fuzz_snapshot_detect; do
   extra=()
+  max_len=65536
   case "$target" in
     fuzz_soap_response) seed="$seeds/soap" ;;
     fuzz_digest_challenge) seed="$seeds/digest" ;;
@@ -47,11 +49,18 @@ for target in fuzz_soap_response fuzz_digest_challenge fuzz_api_request; do
       seed="$root/fuzz/corpus/api_request"
       extra=(-dict="$root/fuzz/api_request.dict")
       ;;
+    fuzz_snapshot_detect)
+      # Real photos of tags and a small rendered snapshot; long enough inputs for whole JPEGs.
+      seed="$seeds/snapshot"
+      mkdir -p "$seed"
+      cp "$shared"/fixtures/apriltag/AprilRobotics-apriltag/*.jpg "$root"/fuzz/corpus/snapshot/* "$seed/"
+      max_len=262144
+      ;;
   esac
   corpus="$build/corpus/$target"
   mkdir -p "$corpus" "$build/crashes"
   echo "== $target for ${secs}s"
-  if ! "$build/$target" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  if ! "$build/$target" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
       -print_final_stats=1 -artifact_prefix="$build/crashes/$target-" "${extra[@]}" "$corpus" \
       "$seed" 2>"$build/$target.log"; then
     echo "!! $target failed; see $build/$target.log and $build/crashes/" >&2
