@@ -10,6 +10,7 @@ find_package(Boost 1.81 REQUIRED)
 add_library(ptzcov_camsim STATIC
   src/scene.cpp
   src/render.cpp
+  src/tag_set.cpp
   src/auth.cpp
   src/faults.cpp
   src/soap_fault.cpp

@@ -63,12 +63,14 @@ const std::string* HttpRequest::header(std::string_view name) const {
   return nullptr;
 }
 
-SimDevice::SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock)
+SimDevice::SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock,
+                     std::shared_ptr<TagSet> tags)
     : scene_(scene),
       cam_(scene.cameras.at(index)),
       base_url_(std::move(base_url)),
       now_(std::move(clock)),
       auth_(cam_.user, cam_.password, "camsim-" + cam_.id),
+      tags_(tags ? std::move(tags) : std::make_shared<TagSet>(scene.tags)),
       motion_(cam_.initial, {cam_.pan_speed, cam_.tilt_speed, cam_.zoom_speed}) {}
 
 drivers::NativePose SimDevice::position() const {
@@ -318,7 +320,7 @@ Delivery SimDevice::snapshot(const HttpRequest& request) {
     }
     return d;
   }
-  const auto jpeg = encode_jpeg(render(scene_, cam_, position()));
+  const auto jpeg = encode_jpeg(render(scene_, *tags_->snapshot(), cam_, position()));
   d.response = plain(200, "image/jpeg", std::string(jpeg.begin(), jpeg.end()));
   return d;
 }
@@ -326,6 +328,10 @@ Delivery SimDevice::snapshot(const HttpRequest& request) {
 Delivery SimDevice::control(const HttpRequest& request) {
   Delivery d;
   const std::string path = path_of(request.target);
+  if (path == "/camsim/tags" || path.rfind("/camsim/tags/", 0) == 0) {
+    d.response = tags_control(request, path);
+    return d;
+  }
   std::lock_guard lock(mutex_);
   if (path == "/camsim/state" && request.method == "GET") {
     const double t = now_();
@@ -355,6 +361,46 @@ Delivery SimDevice::control(const HttpRequest& request) {
     d.response = plain(404, "text/plain", "camsim: no such control endpoint\n");
   }
   return d;
+}
+
+// The room's tags, which every camera of this process shares: no device lock is needed.
+HttpResponse SimDevice::tags_control(const HttpRequest& request, const std::string& path) {
+  auto json_reply = [](int status, const nlohmann::json& j) {
+    return plain(status, "application/json", j.dump() + "\n");
+  };
+  if (path == "/camsim/tags") {
+    if (request.method != "GET")
+      return plain(404, "text/plain", "camsim: no such control endpoint\n");
+    nlohmann::json list = nlohmann::json::array();
+    for (const Tag& t : *tags_->snapshot()) list.push_back(to_json(t));
+    return json_reply(200, {{"tags", list}});
+  }
+  // /camsim/tags/{id}: a decimal id, else there is no such resource.
+  const std::string_view digits =
+      std::string_view(path).substr(std::string_view("/camsim/tags/").size());
+  int id = -1;
+  const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+  if (res.ec != std::errc() || res.ptr != digits.data() + digits.size() || id < 0 ||
+      (request.method != "PUT" && request.method != "DELETE")) {
+    return plain(404, "text/plain", "camsim: no such control endpoint\n");
+  }
+  if (request.method == "DELETE") {
+    if (!tags_->erase(id))
+      return plain(404, "text/plain", "camsim: no tag " + std::to_string(id) + "\n");
+    return json_reply(200, nlohmann::json::object());
+  }
+  try {
+    nlohmann::json body = fields::parse(request.body, "(body)");
+    // The body is a scene file's tag entry; its id may be left out, the path names it.
+    if (body.is_object() && !body.contains("id")) body["id"] = id;
+    const Tag tag = parse_tag(body, "");
+    if (tag.id != id) {
+      throw fields::FieldError("id", "must equal the id in the path (" + std::to_string(id) + ")");
+    }
+    return json_reply(tags_->put(tag) ? 200 : 201, to_json(tag));
+  } catch (const fields::FieldError& e) {
+    return json_reply(400, {{"error", e.what()}});
+  }
 }
 
 }  // namespace ptzcov::camsim

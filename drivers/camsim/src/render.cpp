@@ -160,11 +160,16 @@ std::optional<Eigen::Vector2d> project(const SimCamera& cam, const drivers::Nati
 }
 
 cv::Mat render(const Scene& scene, const SimCamera& cam, const drivers::NativePose& pose) {
+  return render(scene, scene.tags, cam, pose);
+}
+
+cv::Mat render(const Scene& scene, const std::vector<Tag>& tags, const SimCamera& cam,
+               const drivers::NativePose& pose) {
   const Eigen::Matrix3d rot = drivers::optical_rotation(cam.cal, pose);
   const Intrinsics k = intrinsics(cam, pose, kSupersample);
   cv::Mat big(cam.height * kSupersample, cam.width * kSupersample, CV_8UC3);
   render_room(scene, cam, rot, k, big);
-  for (const auto& tag : scene.tags) render_tag(tag, cam, rot, k, big);
+  for (const auto& tag : tags) render_tag(tag, cam, rot, k, big);
   cv::Mat out;
   cv::resize(big, out, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
   char label[160];

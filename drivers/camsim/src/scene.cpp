@@ -150,6 +150,8 @@ SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
   return cam;
 }
 
+}  // namespace
+
 Tag parse_tag(const json& doc, const std::string& w) {
   f::Object t(doc, w);
   Tag tag;
@@ -169,8 +171,6 @@ Tag parse_tag(const json& doc, const std::string& w) {
   t.finish();
   return tag;
 }
-
-}  // namespace
 
 Scene parse_scene(const json& j) {
   f::Object root(j, "");

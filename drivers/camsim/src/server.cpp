@@ -166,11 +166,16 @@ struct Server::Impl {
   const Scene& scene;
   ServerOptions options;
   asio::io_context ioc;
+  std::shared_ptr<TagSet> tags;                     // one room: every camera sees the same tags
   std::vector<std::unique_ptr<SimDevice>> devices;  // by camera index; null when not served
   std::vector<std::shared_ptr<Listener>> listeners;
   std::vector<std::thread> threads;
 
-  Impl(const Scene& s, ServerOptions o) : scene(s), options(std::move(o)), ioc(options.threads) {}
+  Impl(const Scene& s, ServerOptions o)
+      : scene(s),
+        options(std::move(o)),
+        ioc(options.threads),
+        tags(std::make_shared<TagSet>(s.tags)) {}
 };
 
 Server::Server(const Scene& scene, ServerOptions options)
@@ -186,7 +191,7 @@ Server::Server(const Scene& scene, ServerOptions options)
       throw std::runtime_error("port " + std::to_string(port) + " out of range");
     std::string host = address.is_v6() ? "[" + o.bind + "]" : o.bind;
     impl_->devices[i] = std::make_unique<SimDevice>(
-        scene, i, "http://" + host + ":" + std::to_string(port), o.clock);
+        scene, i, "http://" + host + ":" + std::to_string(port), o.clock, impl_->tags);
     try {
       impl_->listeners.push_back(std::make_shared<Listener>(
           impl_->ioc, tcp::endpoint(address, static_cast<unsigned short>(port)),

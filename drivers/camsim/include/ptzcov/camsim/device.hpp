@@ -2,12 +2,14 @@
 //
 // Paths: /onvif/device_service, /onvif/media_service, /onvif/ptz_service (every operation is
 // accepted on each, as gSOAP cameras do), GET /onvif/snapshot (JPEG, HTTP Digest), and the
-// unauthenticated control endpoint /camsim/fault (GET/POST/DELETE, see faults.hpp) and
-// GET /camsim/state (pose, move status, faults as JSON).
+// unauthenticated control endpoints /camsim/fault (GET/POST/DELETE, see faults.hpp),
+// GET /camsim/state (pose, move status, faults as JSON) and /camsim/tags (GET, and PUT/DELETE
+// /camsim/tags/{id}: the room's tags, shared with the process's other cameras, tag_set.hpp).
 #pragma once
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "ptzcov/camsim/faults.hpp"
 #include "ptzcov/camsim/http_types.hpp"
 #include "ptzcov/camsim/scene.hpp"
+#include "ptzcov/camsim/tag_set.hpp"
 #include "ptzcov/drivers/motion.hpp"
 #include "ptzcov/soap/xml.hpp"
 
@@ -25,8 +28,10 @@ using drivers::SimClock;
 
 class SimDevice {
  public:
-  // `scene` must outlive the device; base_url is "http://127.0.0.1:PORT".
-  SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock);
+  // `scene` must outlive the device; base_url is "http://127.0.0.1:PORT". `tags` is the set
+  // the cameras of one room share; null gives the device a set of its own, the scene's tags.
+  SimDevice(const Scene& scene, std::size_t index, std::string base_url, SimClock clock,
+            std::shared_ptr<TagSet> tags = nullptr);
 
   Delivery handle(const HttpRequest& request);
 
@@ -39,6 +44,7 @@ class SimDevice {
   Delivery soap(const HttpRequest& request);
   Delivery snapshot(const HttpRequest& request);
   Delivery control(const HttpRequest& request);
+  HttpResponse tags_control(const HttpRequest& request, const std::string& path);
   HttpResponse operation(std::string_view ns, std::string_view op, const soap::Element& request);
   HttpResponse absolute_move(const soap::Element& request);
   HttpResponse unauthorized(bool stale, std::string_view reason, int status);
@@ -48,6 +54,7 @@ class SimDevice {
   std::string base_url_;
   SimClock now_;
   Authenticator auth_;
+  std::shared_ptr<TagSet> tags_;
   mutable std::mutex mutex_;  // guards motion_ and faults_
   drivers::Motion motion_;
   Faults faults_;

@@ -24,6 +24,9 @@ std::optional<Eigen::Vector2d> project(const SimCamera& cam, const drivers::Nati
 // 8-bit BGR image of cam.width x cam.height. Tags seen edge-on or from behind, or crossing the
 // camera's plane, are not drawn (the room is convex, so nothing else can occlude them).
 cv::Mat render(const Scene& scene, const SimCamera& cam, const drivers::NativePose& pose);
+// The same with `tags` in place of scene.tags (camsim's run-time set, tag_set.hpp).
+cv::Mat render(const Scene& scene, const std::vector<Tag>& tags, const SimCamera& cam,
+               const drivers::NativePose& pose);
 
 std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality = 90);
 

@@ -58,6 +58,8 @@ struct Scene {
 };
 
 Scene parse_scene(const nlohmann::json& j);
+// One entry of the scene's `tags`, errors under `where` (also PUT /camsim/tags/{id}'s body).
+Tag parse_tag(const nlohmann::json& j, const std::string& where);
 Scene load_scene(const std::string& path);  // file errors and JSON syntax errors too
 
 }  // namespace ptzcov::camsim

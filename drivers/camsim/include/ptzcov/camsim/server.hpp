@@ -28,6 +28,7 @@ inline constexpr int kSilentHoldSeconds = 30;  // how long a "silent" fault hold
 class Server {
  public:
   // Binds every served camera's port; throws std::runtime_error naming the port on failure.
+  // The served cameras share one TagSet, starting as the scene's tags.
   Server(const Scene& scene, ServerOptions options);
   ~Server();
   Server(const Server&) = delete;
