@@ -6,61 +6,22 @@
 #include <numbers>
 #include <string>
 
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "ptzcov/camsim/render.hpp"
 #include "ptzcov/camsim/scene.hpp"
+#include "tag_detector.hpp"
 
 namespace {
 
+using camsim_test::Detection;
+using camsim_test::Detector;
 using ptzcov::camsim::Scene;
 using ptzcov::camsim::SimCamera;
 using ptzcov::drivers::NativePose;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-struct Detection {
-  int id;
-  Eigen::Vector2d centre;
-};
-
-class Detector {
- public:
-  Detector() : family_(tag36h11_create()), td_(apriltag_detector_create()) {
-    apriltag_detector_add_family(td_, family_);
-    td_->quad_decimate = 1.0f;
-    td_->nthreads = 1;
-  }
-  ~Detector() {
-    apriltag_detector_destroy(td_);
-    tag36h11_destroy(family_);
-  }
-  Detector(const Detector&) = delete;
-  Detector& operator=(const Detector&) = delete;
-
-  std::vector<Detection> detect(const cv::Mat& bgr) {
-    cv::Mat gray;
-    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-    image_u8_t im{gray.cols, gray.rows, static_cast<int32_t>(gray.step), gray.data};
-    zarray_t* found = apriltag_detector_detect(td_, &im);
-    std::vector<Detection> out;
-    for (int i = 0; i < zarray_size(found); ++i) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(found, i, &det);
-      if (det->hamming == 0) out.push_back({det->id, {det->c[0], det->c[1]}});
-    }
-    apriltag_detections_destroy(found);
-    return out;
-  }
-
- private:
-  apriltag_family_t* family_;
-  apriltag_detector_t* td_;
-};
 
 Scene demo() {
   return ptzcov::camsim::load_scene(PTZCOV_SOURCE_DIR "/config/demo-scene.json");
