@@ -1,11 +1,12 @@
 # camsim tests: scene validation, rendering checked by the apriltag detector, and the ONVIF
-# service over real loopback sockets.
+# service and the run-time tag set over real loopback sockets.
 add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
-                            http_client.cpp)
+                            tags_test.cpp http_client.cpp tag_detector.cpp)
 target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim GTest::gtest_main)
 ptzcov_test_paths(camsim_tests
-                  SOURCES scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp)
-ptzcov_discover_tests(camsim_tests INTEGRATION_FILTER "CamsimServer.*:CamsimOnly.*")
+                  SOURCES scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
+                          tags_test.cpp)
+ptzcov_discover_tests(camsim_tests INTEGRATION_FILTER "CamsimServer.*:CamsimOnly.*:CamsimTags.*")
 
 # The real process.
 add_executable(camsim_cli_tests cli_test.cpp http_client.cpp)
