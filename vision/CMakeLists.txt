@@ -11,7 +11,10 @@ add_library(ptzcov_vision STATIC
   src/detector.cpp
   src/tag_pose.cpp
   src/localise.cpp
-  src/fusion.cpp)
+  src/fusion.cpp
+  src/scan_cells.cpp
+  src/scan_site.cpp
+  src/scan_plan.cpp)
 target_include_directories(ptzcov_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ptzcov_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_vision
