@@ -123,3 +123,17 @@ TEST_F(TagBookTest, ShouldSeeNeedsTheWholeTagInsideAtADecodableSize) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(TagBookTest, AnOlderLookArrivingLateDoesNotUndoANewerOne) {
+  TagBook book;
+  const Eigen::Vector3d a(2.6, 1.9, 0.0), b(2.6, 2.9, 0.0);
+  book.observe("cam1", 5000, view(0, b), {sighting(0, b)});
+  book.observe("cam1", 1000, view(0, a), {sighting(0, a)});  // taken earlier, detected later
+  ASSERT_EQ(book.tags().size(), 1u);
+  EXPECT_LT((book.tags()[0].position - b).norm(), 1e-12);
+  EXPECT_EQ(book.tags()[0].last_seen_ms, 5000);
+}
+
+}  // namespace

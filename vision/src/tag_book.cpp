@@ -59,6 +59,11 @@ bool TagBook::observe(const std::string& camera, std::int64_t time_ms, const Vie
     if (!seen.insert(key).second) continue;  // a tag twice in one image: keep the first
     auto [it, found] = tags_.try_emplace(key);
     Entry& e = it->second;
+    // Looks can arrive out of order from several detection workers: an older one is news of
+    // nothing for its camera.
+    if (const auto c = e.latest.find(camera); c != e.latest.end() && c->second.time_ms > time_ms) {
+      continue;
+    }
     const Eigen::Vector3d before = e.tag.position;
     e.tag.family = s.family;
     e.tag.id = s.id;
