@@ -15,6 +15,7 @@ add_library(ptzcov_daemon
   src/service_loop.cpp
   src/state_document.cpp
   src/state_store.cpp
+  src/tag_finder.cpp
   src/tags_config.cpp
   src/tokens.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
