@@ -2,7 +2,7 @@
 # service and the run-time tag set over real loopback sockets.
 add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
                             tags_test.cpp http_client.cpp tag_detector.cpp)
-target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim GTest::gtest_main)
+target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim ptzcov_vision GTest::gtest_main)
 ptzcov_test_paths(camsim_tests
                   SOURCES scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
                           tags_test.cpp)

@@ -1,13 +1,15 @@
 // A tag36h11 detector over BGR images for the camsim tests: ids and centres of exact decodes.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-struct apriltag_family;
-struct apriltag_detector;
+namespace ptzcov::vision {
+class Detector;
+}
 
 namespace camsim_test {
 
@@ -27,8 +29,7 @@ class Detector {
   std::vector<Detection> detect(const cv::Mat& bgr);
 
  private:
-  apriltag_family* family_;
-  apriltag_detector* td_;
+  std::unique_ptr<ptzcov::vision::Detector> detector_;
 };
 
 }  // namespace camsim_test
