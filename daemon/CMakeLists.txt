@@ -7,6 +7,7 @@ add_library(ptzcov_daemon
   src/config.cpp
   src/config_book.cpp
   src/control_loop.cpp
+  src/control_loop_tags.cpp
   src/density_book.cpp
   src/density_limits.cpp
   src/log.cpp

@@ -157,4 +157,17 @@ bool CameraLink::move_and_settle(const drivers::MoveRequest& move, const LoopCon
   return true;
 }
 
+drivers::RestSnapshot CameraLink::snapshot_at_rest(const LoopConfig& loop) {
+  if (!online_) {
+    drivers::RestSnapshot r;
+    r.status = {drivers::StatusCode::kUnreachable, "offline", {}, {}, 0};
+    return r;
+  }
+  // Three calls: read, snapshot, read.
+  drivers::RestSnapshot r = drivers::snapshot_at_rest(*driver_, after(3.0 * loop.io_timeout_s),
+                                                      kSettleTolerance, !move_status_stuck_);
+  if (!r.status.ok()) ++io_errors_;
+  return r;
+}
+
 }  // namespace ptzcov::daemon

@@ -3,25 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <future>
 #include <numbers>
 
+#include "concurrently.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/drivers/camera_model.hpp"
 
 namespace ptzcov::daemon {
 namespace {
-
-// Runs f(i) for every i concurrently and waits for all; each f is bounded by its deadlines.
-template <class F>
-void for_each_concurrently(std::size_t n, F&& f) {
-  std::vector<std::future<void>> tasks;
-  tasks.reserve(n);
-  for (std::size_t i = 0; i < n; ++i)
-    tasks.push_back(std::async(std::launch::async, [&f, i] { f(i); }));
-  for (auto& t : tasks) t.get();
-}
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));

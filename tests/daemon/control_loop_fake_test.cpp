@@ -13,10 +13,12 @@
 #include "log_capture.hpp"
 #include "offline_law.hpp"
 #include "ptzcov/camsim/ptzcovd_config.hpp"
+#include "ptzcov/camsim/render.hpp"
 #include "ptzcov/coverage/laws.hpp"
 #include "ptzcov/daemon/control_loop.hpp"
 #include "ptzcov/drivers/camera_model.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
+#include "ptzcov/fake/fake_options.hpp"
 #include "ptzcov/test/process.hpp"
 
 namespace ptzcov {
@@ -57,6 +59,21 @@ struct FakeSite {
       cams[c.id] = dynamic_cast<fake::FakeCamera*>(made.get());
       return made;
     };
+  }
+  // The same cameras showing camsim's render of the room at their pose in every snapshot.
+  static FakeSite with_snapshots() {
+    FakeSite site;
+    site.factory = [](const daemon::CameraConfig& c) {
+      static const camsim::Scene scene = camsim::load_scene(test::demo_scene_path());
+      fake::Setup setup = fake::resolve(c.fake, c.calibration, c.id, "fake");
+      const auto sim = std::find_if(scene.cameras.begin(), scene.cameras.end(),
+                                    [&](const auto& s) { return s.id == c.id; });
+      setup.snapshot = [sim](const drivers::NativePose& pose) {
+        return camsim::encode_jpeg(camsim::render(scene, *sim, pose));
+      };
+      return std::make_unique<fake::FakeCamera>(std::move(setup), fake::stepping_clock(kStepS));
+    };
+    return site;
   }
 
   daemon::DaemonConfig config;
@@ -196,6 +213,61 @@ TEST(ControlLoopFake, ACalibrationWiderThanTheCameraIsClampedReportedOnceAndDoes
   EXPECT_EQ(log.count(daemon::LogLevel::kWarning, "cam1: ", "zoom: calibrated native 0..1"), 1);
   EXPECT_NE(reports.back().cameras[0].last_error.find("advertised 0.2..1"), std::string::npos)
       << reports.back().cameras[0].last_error;
+}
+
+// The paper's section V start: the cameras sweep the room and the finder places both tags.
+TEST(ControlLoopFake, AScanVisitsEveryPlannedViewAndFindsBothTags) {
+  FakeSite site = FakeSite::with_snapshots();
+  daemon::ControlLoop loop(site.config, site.factory);
+  loop.step();
+  const auto tags = daemon::parse_tags(json{{"size_m", 0.35}});
+  daemon::TagFinder finder(tags);
+  daemon::ScanProgress progress;
+  std::atomic<bool> cancel{false};
+  std::int64_t t = 0;
+  const auto report = loop.scan(finder, tags, progress, cancel, [&] { return t += 100; });
+  finder.drain();
+  EXPECT_GT(progress.planned.load(), 20);
+  EXPECT_EQ(progress.done.load(), progress.planned.load());
+  EXPECT_EQ(report.submitted, progress.planned.load() + 3);  // and the first look of each
+  EXPECT_TRUE(report.problems.empty()) << report.problems.front();
+  const camsim::Scene scene = camsim::load_scene(test::demo_scene_path());
+  const auto found = finder.tags();
+  ASSERT_EQ(found.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_LT((found[k].position - scene.tags[k].position).norm(), 0.05) << "tag " << k;
+    EXPECT_GE(found[k].seen_by.size(), 2u) << "tag " << k;
+  }
+}
+
+TEST(ControlLoopFake, ACancelledScanVisitsNoView) {
+  FakeSite site = FakeSite::with_snapshots();
+  daemon::ControlLoop loop(site.config, site.factory);
+  loop.step();
+  const auto tags = daemon::parse_tags(json{{"size_m", 0.35}});
+  daemon::TagFinder finder(tags);
+  daemon::ScanProgress progress;
+  std::atomic<bool> cancel{true};
+  loop.scan(finder, tags, progress, cancel, [] { return std::int64_t{0}; });
+  EXPECT_EQ(progress.done.load(), 0);
+}
+
+// The re-check: one snapshot at rest per camera at its current pose, detection not waited for.
+TEST(ControlLoopFake, ALookQueuesOneSnapshotAtRestPerCamera) {
+  FakeSite site = FakeSite::with_snapshots();
+  daemon::ControlLoop loop(site.config, site.factory);
+  loop.step();
+  daemon::TagFinder finder(daemon::parse_tags(json{{"size_m", 0.35}}));
+  const auto report = loop.look(finder, 1000);
+  EXPECT_EQ(report.submitted, 3);
+  EXPECT_TRUE(report.problems.empty()) << report.problems.front();
+  finder.drain();
+  const auto outcomes = finder.outcomes();
+  ASSERT_EQ(outcomes.size(), 3u);
+  for (const auto& [id, o] : outcomes) {
+    EXPECT_EQ(o.error, "") << id;
+    EXPECT_EQ(o.width, 640) << id;
+  }
 }
 
 }  // namespace

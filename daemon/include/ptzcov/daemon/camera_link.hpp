@@ -35,6 +35,7 @@
 #include "ptzcov/daemon/config.hpp"
 #include "ptzcov/drivers/calibration_fit.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
+#include "ptzcov/drivers/snapshot_at_rest.hpp"
 
 namespace ptzcov::daemon {
 
@@ -80,6 +81,11 @@ class CameraLink {
   // (the camera is then offline).
   bool move_and_settle(const drivers::MoveRequest& move, const LoopConfig& loop,
                        const std::atomic<bool>& cancel);
+
+  // A snapshot and the pose it was taken at (drivers::snapshot_at_rest), for tag detection, each
+  // call under io_timeout_s. A failure counts as an I/O error but leaves the camera's status to
+  // the next refresh: a camera that moves well but serves a bad image is still a camera.
+  drivers::RestSnapshot snapshot_at_rest(const LoopConfig& loop);
 
  private:
   void fail(const drivers::Status& status, const LoopConfig& loop, drivers::Clock::time_point now);

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,8 @@
 #include "ptzcov/coverage/site.hpp"
 #include "ptzcov/daemon/camera_link.hpp"
 #include "ptzcov/daemon/config.hpp"
+#include "ptzcov/daemon/tag_finder.hpp"
+#include "ptzcov/daemon/tags_config.hpp"
 
 namespace ptzcov::daemon {
 
@@ -53,6 +56,18 @@ struct IterationReport {
   double seconds = 0.0;          // the whole iteration, I/O and settling included
 };
 
+// What a round of snapshots for tag detection did.
+struct LookReport {
+  int submitted = 0;                  // looks queued on the finder
+  std::vector<std::string> problems;  // "<camera id>: <why it gave none>", in camera order
+};
+
+// A scan's progress, read from any thread while it runs.
+struct ScanProgress {
+  std::atomic<int> planned{0};  // views planned so far (each camera adds its plan when made)
+  std::atomic<int> done{0};     // views visited
+};
+
 class ControlLoop {
  public:
   ControlLoop(DaemonConfig config, const CameraFactory& factory,
@@ -62,6 +77,15 @@ class ControlLoop {
   // or dead camera costs at most its timeouts and never stalls the others. Offline cameras
   // leave the diagram (their cell goes to their neighbours) until they answer again.
   IterationReport step();
+
+  // Re-check: every online camera takes a snapshot at rest at its current pose, queued on
+  // `finder`. Returns without waiting for the detections.
+  LookReport look(TagFinder& finder, std::int64_t now_ms);
+  // Scan: every online camera, concurrently, visits the views vision::plan_scan gives for it over
+  // the site's floor (the image size is its first snapshot's) and queues a snapshot at rest at
+  // each, until all are visited or `cancel` is set. `clock_ms` stamps the looks (Unix ms).
+  LookReport scan(TagFinder& finder, const TagsConfig& tags, ScanProgress& progress,
+                  const std::atomic<bool>& cancel, const std::function<std::int64_t()>& clock_ms);
 
   void set_density(coverage::Density density);
   // A new configuration: cameras reached the same way keep their connection and state, the
