@@ -274,7 +274,10 @@ std::shared_ptr<const std::string> Service::Impl::picture(
   std::lock_guard lock(picture_mutex);
   if (pictured.lock() != snap) return nullptr;
   for (const auto& p : pictures) {
-    if (p.width_px == width_px) return p.png;
+    if (p.width_px == width_px) {
+      ++render_cache_hits;
+      return p.png;
+    }
   }
   return nullptr;
 }
@@ -294,24 +297,16 @@ void Service::Impl::keep_picture(const std::shared_ptr<const Snapshot>& snap, in
 std::shared_ptr<const std::string> Service::cached_coverage_png(int width_px) const {
   check_width(width_px);
   const auto snap = coverable(impl_->snapshot_mutex, impl_->snapshot);
-  auto png = impl_->picture(snap, width_px);
-  if (png) ++impl_->render_cache_hits;
-  return png;
+  return impl_->picture(snap, width_px);
 }
 
 std::shared_ptr<const std::string> Service::coverage_png(int width_px) const {
   check_width(width_px);
   const auto snap = coverable(impl_->snapshot_mutex, impl_->snapshot);
-  if (auto png = impl_->picture(snap, width_px)) {
-    ++impl_->render_cache_hits;
-    return png;
-  }
+  if (auto png = impl_->picture(snap, width_px)) return png;
   std::lock_guard lock(impl_->raster_mutex);
   // Drawn meanwhile by the holder of raster_mutex that this call waited for?
-  if (auto png = impl_->picture(snap, width_px)) {
-    ++impl_->render_cache_hits;
-    return png;
-  }
+  if (auto png = impl_->picture(snap, width_px)) return png;
   std::vector<std::uint8_t> bytes;
   try {
     bytes = render::render_png_bytes(

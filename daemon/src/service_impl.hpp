@@ -141,6 +141,7 @@ struct Service::Impl {
   mutable std::mutex picture_mutex;
   mutable std::weak_ptr<const Snapshot> pictured;  // the publication the pictures show
   mutable std::vector<Picture> pictures;
+  // The PNG drawn for `snap` at that width, counted as a cache hit; null when there is none.
   std::shared_ptr<const std::string> picture(const std::shared_ptr<const Snapshot>& snap,
                                              int width_px) const;
   void keep_picture(const std::shared_ptr<const Snapshot>& snap, int width_px,
