@@ -215,24 +215,31 @@ TEST(ControlLoopFake, ACalibrationWiderThanTheCameraIsClampedReportedOnceAndDoes
       << reports.back().cameras[0].last_error;
 }
 
+// The demo room's fake cameras rendering through camsim, online after one iteration, and a
+// finder for the demo's 0.35 m tags.
+struct TagRig {
+  TagRig() : loop(site.config, site.factory) { loop.step(); }
+  FakeSite site = FakeSite::with_snapshots();
+  daemon::ControlLoop loop;
+  daemon::TagsConfig tags = daemon::parse_tags(json{{"size_m", 0.35}});
+  daemon::TagFinder finder{tags};
+  daemon::ScanProgress progress;
+};
+
 // The paper's section V start: the cameras sweep the room and the finder places both tags.
 TEST(ControlLoopFake, AScanVisitsEveryPlannedViewAndFindsBothTags) {
-  FakeSite site = FakeSite::with_snapshots();
-  daemon::ControlLoop loop(site.config, site.factory);
-  loop.step();
-  const auto tags = daemon::parse_tags(json{{"size_m", 0.35}});
-  daemon::TagFinder finder(tags);
-  daemon::ScanProgress progress;
+  TagRig rig;
   std::atomic<bool> cancel{false};
   std::int64_t t = 0;
-  const auto report = loop.scan(finder, tags, progress, cancel, [&] { return t += 100; });
-  finder.drain();
-  EXPECT_GT(progress.planned.load(), 20);
-  EXPECT_EQ(progress.done.load(), progress.planned.load());
-  EXPECT_EQ(report.submitted, progress.planned.load() + 3);  // and the first look of each
+  const auto report =
+      rig.loop.scan(rig.finder, rig.tags, rig.progress, cancel, [&] { return t += 100; });
+  rig.finder.drain();
+  EXPECT_GT(rig.progress.planned.load(), 20);
+  EXPECT_EQ(rig.progress.done.load(), rig.progress.planned.load());
+  EXPECT_EQ(report.submitted, rig.progress.planned.load() + 3);  // and the first look of each
   EXPECT_TRUE(report.problems.empty()) << report.problems.front();
   const camsim::Scene scene = camsim::load_scene(test::demo_scene_path());
-  const auto found = finder.tags();
+  const auto found = rig.finder.tags();
   ASSERT_EQ(found.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_LT((found[k].position - scene.tags[k].position).norm(), 0.05) << "tag " << k;
@@ -241,28 +248,20 @@ TEST(ControlLoopFake, AScanVisitsEveryPlannedViewAndFindsBothTags) {
 }
 
 TEST(ControlLoopFake, ACancelledScanVisitsNoView) {
-  FakeSite site = FakeSite::with_snapshots();
-  daemon::ControlLoop loop(site.config, site.factory);
-  loop.step();
-  const auto tags = daemon::parse_tags(json{{"size_m", 0.35}});
-  daemon::TagFinder finder(tags);
-  daemon::ScanProgress progress;
+  TagRig rig;
   std::atomic<bool> cancel{true};
-  loop.scan(finder, tags, progress, cancel, [] { return std::int64_t{0}; });
-  EXPECT_EQ(progress.done.load(), 0);
+  rig.loop.scan(rig.finder, rig.tags, rig.progress, cancel, [] { return std::int64_t{0}; });
+  EXPECT_EQ(rig.progress.done.load(), 0);
 }
 
 // The re-check: one snapshot at rest per camera at its current pose, detection not waited for.
 TEST(ControlLoopFake, ALookQueuesOneSnapshotAtRestPerCamera) {
-  FakeSite site = FakeSite::with_snapshots();
-  daemon::ControlLoop loop(site.config, site.factory);
-  loop.step();
-  daemon::TagFinder finder(daemon::parse_tags(json{{"size_m", 0.35}}));
-  const auto report = loop.look(finder, 1000);
+  TagRig rig;
+  const auto report = rig.loop.look(rig.finder, 1000);
   EXPECT_EQ(report.submitted, 3);
   EXPECT_TRUE(report.problems.empty()) << report.problems.front();
-  finder.drain();
-  const auto outcomes = finder.outcomes();
+  rig.finder.drain();
+  const auto outcomes = rig.finder.outcomes();
   ASSERT_EQ(outcomes.size(), 3u);
   for (const auto& [id, o] : outcomes) {
     EXPECT_EQ(o.error, "") << id;
