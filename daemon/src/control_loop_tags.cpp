@@ -78,6 +78,7 @@ LookReport ControlLoop::scan(TagFinder& finder, const TagsConfig& tags, ScanProg
     CameraLink& link = links_[i];
     const std::string& id = link.config().id;
     if (!link.online()) return;
+    // Runs on this camera's thread: clock_ms is called from all of them at once.
     const auto queue = [&](drivers::RestSnapshot& r) {
       if (!r.status.ok() || !r.at_rest) {
         problems.add(i, id, snapshot_problem(r));

@@ -230,7 +230,7 @@ struct TagRig {
 TEST(ControlLoopFake, AScanVisitsEveryPlannedViewAndFindsBothTags) {
   TagRig rig;
   std::atomic<bool> cancel{false};
-  std::int64_t t = 0;
+  std::atomic<std::int64_t> t{0};  // the cameras' threads stamp their looks concurrently
   const auto report =
       rig.loop.scan(rig.finder, rig.tags, rig.progress, cancel, [&] { return t += 100; });
   rig.finder.drain();
