@@ -100,48 +100,52 @@ bool read_image_info(std::span<const std::uint8_t> b, ImageInfo& info, std::stri
   return false;
 }
 
-DecodedImage decode_gray(std::span<const std::uint8_t> bytes, const DecodeLimits& limits) {
-  DecodedImage out;
+cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const DecodeLimits& limits, int flags,
+                       ImageInfo& in, std::string& error) {
   if (bytes.size() > limits.max_bytes) {
-    out.error = "image of " + std::to_string(bytes.size()) + " bytes exceeds the limit of " +
-                std::to_string(limits.max_bytes);
-    return out;
+    error = "image of " + std::to_string(bytes.size()) + " bytes exceeds the limit of " +
+            std::to_string(limits.max_bytes);
+    return {};
   }
-  if (!read_image_info(bytes, out.info, out.error)) return out;
-  const ImageInfo& in = out.info;
+  if (!read_image_info(bytes, in, error)) return {};
   if (in.width <= 0 || in.height <= 0) {
-    out.error = std::string(in.format) + " image of zero size (" + std::to_string(in.width) + "x" +
-                std::to_string(in.height) + ")";
-    return out;
+    error = std::string(in.format) + " image of zero size (" + std::to_string(in.width) + "x" +
+            std::to_string(in.height) + ")";
+    return {};
   }
   if (in.width > limits.max_width || in.height > limits.max_height ||
       std::int64_t{in.width} * in.height > limits.max_pixels) {
-    out.error = std::string(in.format) + " image of " + std::to_string(in.width) + "x" +
-                std::to_string(in.height) + " exceeds the limits (" +
-                std::to_string(limits.max_width) + "x" + std::to_string(limits.max_height) + ", " +
-                std::to_string(limits.max_pixels) + " pixels)";
-    return out;
+    error = std::string(in.format) + " image of " + std::to_string(in.width) + "x" +
+            std::to_string(in.height) + " exceeds the limits (" + std::to_string(limits.max_width) +
+            "x" + std::to_string(limits.max_height) + ", " + std::to_string(limits.max_pixels) +
+            " pixels)";
+    return {};
   }
   const bool complete = in.format[0] == 'j' ? jpeg_complete(bytes) : png_complete(bytes);
   if (!complete) {
-    out.error = std::string("truncated ") + in.format + ": no end-of-image marker";
-    return out;
+    error = std::string("truncated ") + in.format + ": no end-of-image marker";
+    return {};
   }
   // imdecode copies nothing it does not need; the Mat header only wraps the caller's bytes.
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
                     const_cast<std::uint8_t*>(bytes.data()));
-  cv::Mat gray;
+  cv::Mat image;
   try {
-    gray = cv::imdecode(raw, cv::IMREAD_GRAYSCALE);
+    image = cv::imdecode(raw, flags);
   } catch (const cv::Exception& e) {
-    out.error = std::string("corrupt ") + in.format + ": " + e.err;
-    return out;
+    error = std::string("corrupt ") + in.format + ": " + e.err;
+    return {};
   }
-  if (gray.empty() || gray.cols != in.width || gray.rows != in.height) {
-    out.error = std::string("corrupt ") + in.format + ": the decoder could not read it";
-    return out;
+  if (image.empty() || image.cols != in.width || image.rows != in.height) {
+    error = std::string("corrupt ") + in.format + ": the decoder could not read it";
+    return {};
   }
-  out.gray = std::move(gray);
+  return image;
+}
+
+DecodedImage decode_gray(std::span<const std::uint8_t> bytes, const DecodeLimits& limits) {
+  DecodedImage out;
+  out.gray = decode_checked(bytes, limits, cv::IMREAD_GRAYSCALE, out.info, out.error);
   return out;
 }
 

@@ -1,5 +1,5 @@
-// Snapshot decoding: camera bytes to an 8-bit grayscale image, refusing what is not a JPEG or
-// PNG of sane size before any pixel is decoded.
+// Snapshot decoding: camera bytes to an 8-bit grayscale (or colour) image, refusing what is not a
+// JPEG or PNG of sane size before any pixel is decoded.
 #pragma once
 
 #include <cstddef>
@@ -37,5 +37,10 @@ struct DecodedImage {
 bool read_image_info(std::span<const std::uint8_t> bytes, ImageInfo& info, std::string& error);
 
 DecodedImage decode_gray(std::span<const std::uint8_t> bytes, const DecodeLimits& limits = {});
+
+// decode_gray's checks, then cv::imdecode with `flags` (cv::IMREAD_GRAYSCALE, or cv::IMREAD_COLOR
+// for 8-bit BGR). Empty on error, with `error` naming the problem; `info` is the header's.
+cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const DecodeLimits& limits, int flags,
+                       ImageInfo& info, std::string& error);
 
 }  // namespace ptzcov::vision
