@@ -1,5 +1,6 @@
 # ptzcov_vision: snapshots to tags. Decoding with limits (OpenCV), AprilTag detection and pose
-# (apriltag), localisation in the site frame through the calibration, and fusion of sightings.
+# (apriltag), localisation in the site frame through the calibration, fusion of sightings, and
+# annotated snapshots (the tags outlined in the camera's colour).
 # Depends on the calibration (ptzcov_camera), never on a driver or the daemon. Debian ships the
 # library's matd_* (used by the pose) in apriltag-utils.
 if(NOT TARGET apriltag::apriltag)
@@ -8,6 +9,7 @@ if(NOT TARGET apriltag::apriltag)
 endif()
 add_library(ptzcov_vision STATIC
   src/image.cpp
+  src/annotate.cpp
   src/families.cpp
   src/detector.cpp
   src/tag_pose.cpp

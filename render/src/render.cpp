@@ -217,6 +217,11 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
 
 }  // namespace
 
+std::array<std::uint8_t, 3> camera_colour(std::size_t camera) noexcept {
+  const cv::Vec3b c = colour(camera);
+  return {c[0], c[1], c[2]};
+}
+
 std::vector<std::uint8_t> render_png_bytes(coverage::Engine& engine, const coverage::Site& site,
                                            const coverage::Model& model,
                                            std::span<const coverage::Camera> cameras,

@@ -2,6 +2,8 @@
 // conic Voronoi cells, fields of view, camera positions and H (3-D: seen from above).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -16,6 +18,11 @@ class RenderError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Camera `camera`'s colour in the picture, as OpenCV's blue, green, red (the index wraps around
+// the palette); the dashboard (web/view.js) and annotated snapshots (vision::camera_colour) use
+// the same colours.
+std::array<std::uint8_t, 3> camera_colour(std::size_t camera) noexcept;
 
 struct RenderOptions {
   int width_px = 800;  // of the environment's x extent; height follows the aspect ratio
