@@ -155,9 +155,8 @@ SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
 Tag parse_tag(const json& doc, const std::string& w) {
   f::Object t(doc, w);
   Tag tag;
-  std::string family = "tag36h11";
-  t.read_string("family", family);
-  if (family != "tag36h11") throw SceneError(t.path_of("family"), "only tag36h11 is supported");
+  t.read_string("family", tag.family);
+  if (tag.family != "tag36h11") throw SceneError(t.path_of("family"), "only tag36h11 is supported");
   const json& id = t.at("id");
   if (!id.is_number_integer() || id.get<long long>() < 0 || id.get<long long>() >= 587) {
     throw SceneError(t.path_of("id"), "must be an integer in 0..586 (tag36h11)");

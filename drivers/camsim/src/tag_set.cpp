@@ -43,7 +43,7 @@ nlohmann::json to_json(const Tag& tag) {
   for (int r = 0; r < 3; ++r)
     rows.push_back({tag.rotation(r, 0), tag.rotation(r, 1), tag.rotation(r, 2)});
   const auto& p = tag.position;
-  return {{"family", "tag36h11"},
+  return {{"family", tag.family},
           {"id", tag.id},
           {"size_m", tag.size},
           {"position", {p.x(), p.y(), p.z()}},

@@ -44,6 +44,7 @@ struct SimCamera {
 };
 
 struct Tag {
+  std::string family = "tag36h11";  // the only family camsim renders
   int id = 0;
   double size = 0.0;         // edge of the black square, metres (apriltag's tagsize)
   Eigen::Vector3d position;  // centre
