@@ -1,4 +1,5 @@
-// The real `ptzcov camsim` process: --print-config, input errors (exit 2), serve and SIGTERM.
+// The real `ptzcov camsim` process: --print-config (its tags section read by the daemon's
+// parser), input errors (exit 2), serve and SIGTERM.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 
 #include "http_client.hpp"
 #include "ptzcov/camsim/scene.hpp"
+#include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 
 namespace {
@@ -45,6 +47,13 @@ TEST(CamsimCli, PrintConfigGivesPtzcovdEveryCamerasUrlCredentialsAndCalibration)
   const auto scene = ptzcov::camsim::load_scene(kScene);
   EXPECT_EQ(j["environment"]["max"], nlohmann::json({5, 6.5, 4}));
   EXPECT_EQ(j["model"]["kappa"], 15);
+  // The daemon finds the two tags itself: no Gaussians, and what to look for.
+  EXPECT_EQ(j["density"], nlohmann::json::parse(R"({"base": 1.0, "gaussians": []})"));
+  EXPECT_EQ(j["tags"], nlohmann::json::parse(R"({"families": ["tag36h11"], "size_m": 0.35,
+      "density": {"weight": 10, "sigma": 0.8}, "scan": {"on_start": true}})"));
+  const auto tags = ptzcov::daemon::parse_tags(j["tags"], "tags");
+  EXPECT_EQ(tags.size_of("tag36h11", 1), 0.35);
+  EXPECT_TRUE(tags.scan_on_start);
   ASSERT_EQ(j["cameras"].size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& c = j["cameras"][i];

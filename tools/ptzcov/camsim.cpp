@@ -24,7 +24,9 @@ constexpr const char* kUsage =
     "Serves the scene's cameras as ONVIF devices over HTTP: camera i (from 0) on port\n"
     "N + i (default 8081), device service at /onvif/device_service. --only serves a\n"
     "subset on the same ports. --bind must be a loopback address. --print-config prints\n"
-    "the ptzcovd configuration for these cameras and exits. Stops on SIGINT/SIGTERM.\n"
+    "the ptzcovd configuration for these cameras and exits; for a scene with tags its\n"
+    "density is the base alone and its \"tags\" section makes ptzcovd scan for them.\n"
+    "Stops on SIGINT/SIGTERM.\n"
     "Fault injection: POST/DELETE http://HOST:PORT/camsim/fault (drivers/camsim/README.md).\n";
 
 // 127.0.0.0/8 or ::1: the simulator must never be reachable from another host.
