@@ -13,6 +13,7 @@ add_library(ptzcov_camsim STATIC
   src/tag_set.cpp
   src/auth.cpp
   src/faults.cpp
+  src/bad_snapshot.cpp
   src/soap_fault.cpp
   src/onvif_responses.cpp
   src/device.cpp

@@ -1,14 +1,16 @@
-# camsim tests: scene validation, rendering checked by the apriltag detector, the ONVIF service
-# and the run-time tag set over real loopback sockets, and the printed ptzcovd configuration
-# (checked by the daemon's own parsers).
+# camsim tests: scene validation, rendering checked by the apriltag detector, the ONVIF service,
+# the run-time tag set and the bad snapshots over real loopback sockets, and the printed ptzcovd
+# configuration (checked by the daemon's own parsers).
 add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
-                            tags_test.cpp ptzcovd_config_test.cpp http_client.cpp tag_detector.cpp)
+                            tags_test.cpp ptzcovd_config_test.cpp snapshot_fault_test.cpp
+                            http_client.cpp tag_detector.cpp)
 target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim ptzcov_vision ptzcov_daemon
                                            GTest::gtest_main)
 ptzcov_test_paths(camsim_tests
                   SOURCES scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
-                          tags_test.cpp ptzcovd_config_test.cpp)
-ptzcov_discover_tests(camsim_tests INTEGRATION_FILTER "CamsimServer.*:CamsimOnly.*:CamsimTags.*")
+                          tags_test.cpp ptzcovd_config_test.cpp snapshot_fault_test.cpp)
+ptzcov_discover_tests(camsim_tests
+                      INTEGRATION_FILTER "CamsimServer.*:CamsimOnly.*:CamsimTags.*:CamsimSnapshotFault.*")
 
 # The real process.
 add_executable(camsim_cli_tests cli_test.cpp http_client.cpp)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "onvif_responses.hpp"
+#include "ptzcov/camsim/bad_snapshot.hpp"
 #include "ptzcov/camsim/render.hpp"
 #include "ptzcov/camsim/soap_fault.hpp"
 #include "ptzcov/fields/reader.hpp"
@@ -100,7 +101,7 @@ Delivery SimDevice::handle(const HttpRequest& request) {
     return d;
   }
   if (path == r::kSnapshotPath) {
-    Delivery s = snapshot(request);
+    Delivery s = snapshot(request, faults.snapshot);
     s.delay = d.delay;
     return s;
   }
@@ -302,7 +303,7 @@ HttpResponse SimDevice::absolute_move(const soap::Element& req) {
   return ok("<tptz:AbsoluteMoveResponse/>");
 }
 
-Delivery SimDevice::snapshot(const HttpRequest& request) {
+Delivery SimDevice::snapshot(const HttpRequest& request, SnapshotFault fault) {
   Delivery d;
   if (request.method != "GET") {
     d.response = plain(405, "text/plain", "camsim: snapshots take GET\n");
@@ -320,8 +321,13 @@ Delivery SimDevice::snapshot(const HttpRequest& request) {
     }
     return d;
   }
-  const auto jpeg = encode_jpeg(render(scene_, *tags_->snapshot(), cam_, position()));
-  d.response = plain(200, "image/jpeg", std::string(jpeg.begin(), jpeg.end()));
+  std::string jpeg;
+  if (uses_view(fault)) {
+    const auto bytes = encode_jpeg(render(scene_, *tags_->snapshot(), cam_, position()));
+    jpeg.assign(bytes.begin(), bytes.end());
+  }
+  SnapshotBody body = snapshot_body(fault, std::move(jpeg));
+  d.response = plain(200, body.content_type, std::move(body.bytes));
   return d;
 }
 
@@ -330,6 +336,22 @@ Delivery SimDevice::control(const HttpRequest& request) {
   const std::string path = path_of(request.target);
   if (path == "/camsim/tags" || path.rfind("/camsim/tags/", 0) == 0) {
     d.response = tags_control(request, path);
+    return d;
+  }
+  if (path == "/camsim/fault" && request.method == "POST") {
+    try {
+      const Faults faults = parse_faults(fields::parse(request.body, "(body)"));
+      // The huge PNG takes a second or more to encode: here, where the test sets the fault,
+      // rather than in the snapshot request, whose client has a deadline; and not under the
+      // lock, which this camera's ONVIF requests wait for.
+      if (faults.snapshot == SnapshotFault::kHuge) huge_png();
+      std::lock_guard lock(mutex_);
+      faults_ = faults;
+      d.response = plain(200, "application/json", to_json(faults_).dump() + "\n");
+    } catch (const FaultsError& e) {
+      d.response =
+          plain(400, "application/json", nlohmann::json{{"error", e.what()}}.dump() + "\n");
+    }
     return d;
   }
   std::lock_guard lock(mutex_);
@@ -349,14 +371,6 @@ Delivery SimDevice::control(const HttpRequest& request) {
   } else if (path == "/camsim/fault" && request.method == "DELETE") {
     faults_ = {};
     d.response = plain(200, "application/json", "{}\n");
-  } else if (path == "/camsim/fault" && request.method == "POST") {
-    try {
-      faults_ = parse_faults(fields::parse(request.body, "(body)"));
-      d.response = plain(200, "application/json", to_json(faults_).dump() + "\n");
-    } catch (const FaultsError& e) {
-      d.response =
-          plain(400, "application/json", nlohmann::json{{"error", e.what()}}.dump() + "\n");
-    }
   } else {
     d.response = plain(404, "text/plain", "camsim: no such control endpoint\n");
   }

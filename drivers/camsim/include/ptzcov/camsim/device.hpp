@@ -42,7 +42,7 @@ class SimDevice {
 
  private:
   Delivery soap(const HttpRequest& request);
-  Delivery snapshot(const HttpRequest& request);
+  Delivery snapshot(const HttpRequest& request, SnapshotFault fault);
   Delivery control(const HttpRequest& request);
   HttpResponse tags_control(const HttpRequest& request, const std::string& path);
   HttpResponse operation(std::string_view ns, std::string_view op, const soap::Element& request);

@@ -8,7 +8,9 @@
 //                                                      with this fault, HTTP 500 (400 if Sender)
 //    "stuck_moving": true,           GetStatus reports MOVING on every axis, forever
 //    "no_position": true,            GetStatus answers without a Position (ONVIF allows it)
-//    "http_status": 503}             answer every ONVIF request with a bare HTTP error
+//    "http_status": 503,             answer every ONVIF request with a bare HTTP error
+//    "snapshot": "truncated"}        the snapshot URI answers 200 with a bad image: truncated,
+//                                    corrupt, html, huge or wrong_type (bad_snapshot.hpp)
 #pragma once
 
 #include <set>
@@ -28,6 +30,11 @@ struct InjectedSoapFault {
   std::set<std::string> operations;  // body element local names; empty = every operation
 };
 
+// What the snapshot URI serves instead of the current view's JPEG (Digest auth and 200 as usual).
+enum class SnapshotFault { kNone, kTruncated, kCorrupt, kHtml, kHuge, kWrongType };
+
+const char* to_string(SnapshotFault f) noexcept;  // "truncated", ...; "" for kNone
+
 struct Faults {
   bool silent = false;
   int latency_ms = 0;
@@ -36,6 +43,7 @@ struct Faults {
   int http_status = 0;
   bool has_soap_fault = false;
   InjectedSoapFault soap_fault;
+  SnapshotFault snapshot = SnapshotFault::kNone;
 
   bool applies_soap_fault(const std::string& operation) const {
     return has_soap_fault &&
