@@ -476,6 +476,50 @@ TEST(OnvifCamera, SnapshotThatIsNotAJpeg) {
   const auto s = cam.snapshot(jpeg, in(2s));
   EXPECT_EQ(s.code, StatusCode::kBadResponse);
   EXPECT_NE(s.message.find("FF D8 FF"), std::string::npos);
+  EXPECT_NE(s.message.find("(Content-Type application/soap+xml; charset=utf-8)"), std::string::npos)
+      << s.message;
+}
+
+TEST(OnvifCamera, SnapshotLabelledAsSomethingOtherThanAnImageIsRefusedNamingTheType) {
+  // The Content-Type the scripted camera sends with its JPEG (nullopt: none), set by the test's
+  // thread and read by the server's.
+  struct Label {
+    std::mutex mu;
+    std::optional<std::string> type;
+  };
+  auto label = std::make_shared<Label>();
+  auto set = [&](std::optional<std::string> t) {
+    std::lock_guard lock(label->mu);
+    label->type = std::move(t);
+  };
+  Rig rig;
+  rig.cam->hook = [label](const ServerRequest& r) -> std::optional<ServerReply> {
+    if (r.method != "GET") return std::nullopt;
+    ServerReply rep;
+    std::lock_guard lock(label->mu);
+    if (label->type) rep.headers = {{"Content-Type", *label->type}};
+    rep.body = kJpeg;
+    return rep;
+  };
+  rig.start();
+  OnvifCamera cam = rig.camera();
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  for (const char* bad : {"text/plain", "application/octet-stream", "imagery/jpeg", "image/"}) {
+    set(bad);
+    std::vector<std::uint8_t> jpeg;
+    const auto s = cam.snapshot(jpeg, in(2s));
+    EXPECT_EQ(s.code, StatusCode::kBadResponse) << bad;
+    EXPECT_EQ(s.message, std::string("snapshot: Content-Type ") + bad + " is not an image type");
+    EXPECT_TRUE(jpeg.empty());
+  }
+  // Any image type, case and parameters aside; with no type at all the magic decides.
+  for (const char* good : {"image/jpeg", "IMAGE/JPEG", "image/jpg; charset=binary", ""}) {
+    set(*good ? std::optional<std::string>(good) : std::nullopt);
+    std::vector<std::uint8_t> jpeg;
+    const auto s = cam.snapshot(jpeg, in(2s));
+    EXPECT_TRUE(s.ok()) << "'" << good << "': " << s.message;
+    EXPECT_EQ(jpeg.size(), kJpeg.size());
+  }
 }
 
 TEST(OnvifCamera, DigestPreferenceSendsNoUsernameToken) {

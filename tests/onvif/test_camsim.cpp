@@ -181,7 +181,9 @@ class Camsim : public ::testing::Test {
     return OnvifCamera(std::move(cfg));
   }
 
-  static HttpResult control(const std::string& method, const std::string& body) {
+  // Setting the "huge" snapshot fault encodes a big PNG first: it gets a long deadline.
+  static HttpResult control(const std::string& method, const std::string& body,
+                            std::chrono::milliseconds deadline = 2s) {
     HttpClient http;
     HttpRequest r;
     r.method = method;
@@ -190,10 +192,10 @@ class Camsim : public ::testing::Test {
     r.target = "/camsim/fault";
     r.body = body;
     if (!body.empty()) r.headers.emplace_back("Content-Type", "application/json");
-    return http.send(r, in(2s));
+    return http.send(r, in(deadline));
   }
   static void inject(const nlohmann::json& faults) {
-    const HttpResult r = control("POST", faults.dump());
+    const HttpResult r = control("POST", faults.dump(), 60s);
     ASSERT_TRUE(r.ok()) << r.message;
     ASSERT_EQ(r.response.status, 200) << r.response.body;
   }
@@ -327,6 +329,31 @@ TEST_F(Camsim, BareHttpErrorIsHttpError) {
   const auto s = cam.read(r, in(2s));
   EXPECT_EQ(s.code, StatusCode::kHttpError) << s.message;
   EXPECT_EQ(s.http_status, 503);
+}
+
+TEST_F(Camsim, BadSnapshotsThatAreNoJpegOrNoImageAreBadResponsesNamingWhy) {
+  OnvifCamera cam = camera(AuthPreference::kDigest);
+  ASSERT_TRUE(cam.connect(in(5s)).ok());
+  const std::pair<const char*, const char*> cases[] = {
+      {"html", "(Content-Type text/html) is not a JPEG (no FF D8 FF magic)"},
+      {"huge", "(Content-Type image/png) is not a JPEG (no FF D8 FF magic)"},
+      {"wrong_type", "snapshot: Content-Type text/plain is not an image type"}};
+  for (const auto& [mode, says] : cases) {
+    inject({{"snapshot", mode}});
+    std::vector<std::uint8_t> jpeg;
+    const auto s = cam.snapshot(jpeg, in(20s));
+    EXPECT_EQ(s.code, StatusCode::kBadResponse) << mode << ": " << s.message;
+    EXPECT_NE(s.message.find(says), std::string::npos) << mode << ": " << s.message;
+    EXPECT_TRUE(jpeg.empty()) << mode;
+  }
+  // A truncated or corrupt JPEG starts like one: the driver hands it on, for the decoder to judge.
+  for (const char* mode : {"truncated", "corrupt"}) {
+    inject({{"snapshot", mode}});
+    std::vector<std::uint8_t> jpeg;
+    const auto s = cam.snapshot(jpeg, in(20s));
+    EXPECT_TRUE(s.ok()) << mode << ": " << s.message;
+    EXPECT_GT(jpeg.size(), 1000u) << mode;
+  }
 }
 
 TEST_F(Camsim, ProbePrintsWhatTheDriverLearned) {

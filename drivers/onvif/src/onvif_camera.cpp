@@ -6,6 +6,7 @@
 #include "ptzcov/drivers/move_check.hpp"
 #include "ptzcov/onvif/requests.hpp"
 #include "ptzcov/soap/wsse.hpp"
+#include "ptzcov/soap/xml.hpp"
 
 namespace ptzcov::onvif {
 using drivers::Status;
@@ -26,6 +27,13 @@ Status make(StatusCode code, std::string message) {
   s.code = code;
   s.message = std::move(message);
   return s;
+}
+
+// An image/* media type, parameters ignored ("image/jpeg; charset=binary"); names are
+// case-insensitive (RFC 9110 8.3.1).
+bool is_image_type(std::string_view type) {
+  type = soap::trim(type.substr(0, type.find(';')));
+  return type.size() > 6 && soap::iequals(type.substr(0, 6), "image/");
 }
 
 }  // namespace
@@ -241,10 +249,20 @@ Status OnvifCamera::snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline 
   Status s = soap_.get(*url, r, deadline);
   if (!s.ok()) return s;
   const auto& b = r.body;
+  const std::string type = r.header("Content-Type");
+  const std::string labelled = type.empty() ? "no Content-Type" : "Content-Type " + type;
   if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF ||
       static_cast<unsigned char>(b[1]) != 0xD8 || static_cast<unsigned char>(b[2]) != 0xFF) {
     s = make(StatusCode::kBadResponse, "snapshot: body of " + std::to_string(b.size()) +
-                                           " bytes is not a JPEG (no FF D8 FF magic)");
+                                           " bytes (" + labelled +
+                                           ") is not a JPEG (no FF D8 FF magic)");
+    soap_.log(LogLevel::kWarning, s.message);
+    return s;
+  }
+  // JPEG bytes labelled as something else are a misbehaving server, not a snapshot to trust. A
+  // missing Content-Type is let through: the magic is all there is to go by.
+  if (!type.empty() && !is_image_type(type)) {
+    s = make(StatusCode::kBadResponse, "snapshot: " + labelled + " is not an image type");
     soap_.log(LogLevel::kWarning, s.message);
     return s;
   }
