@@ -24,7 +24,7 @@ for _ in $(seq 100); do grep -q "camsim: ready" "$tmp/camsim.log" && break; slee
 # Every benchmark client comes from 127.0.0.1: the per-peer connection limit is raised for them
 # (left out for a daemon too old to know it).
 bench_config() {
-  "$build/tools/ptzcov/ptzcov" camsim "$root/config/demo-scene.json" --port-base $base --print-config |
+  "$build/tools/ptzcov/ptzcov" camsim "$root/config/demo-scene.json" --port-base $base --print-config --no-tags |
     /usr/bin/python3 -c 'import json, sys; d = json.load(sys.stdin); d["loop"] = {"rest_poll_s": 0.05}; d["api"] = json.loads(sys.argv[1]); print(json.dumps(d))' "$1" > "$tmp/config.json"
 }
 bench_config '{"max_connections_per_peer": 256}'

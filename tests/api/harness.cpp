@@ -16,8 +16,8 @@ namespace {
 const std::string kScene = test::demo_scene_path();
 
 nlohmann::json demo_config(int port_base) {
-  const test::Outcome o = test::run(
-      {PTZCOV_BIN, "camsim", kScene, "--port-base", std::to_string(port_base), "--print-config"});
+  const test::Outcome o = test::run({PTZCOV_BIN, "camsim", kScene, "--port-base",
+                                     std::to_string(port_base), "--print-config", "--no-tags"});
   if (o.code != 0) throw std::runtime_error("camsim --print-config failed: " + o.err);
   auto doc = nlohmann::json::parse(o.out);
   // Short deadlines as in the loop's own tests, and a coarser grid: these tests are about the

@@ -78,6 +78,14 @@ TEST(CamsimCli, PrintConfigGivesPtzcovdEveryCamerasUrlCredentialsAndCalibration)
   const auto k = nlohmann::json::parse(only.out);
   ASSERT_EQ(k["cameras"].size(), 1u);
   EXPECT_EQ(k["cameras"][0]["url"], "http://127.0.0.1:9102/onvif/device_service");
+  // --no-tags: the density is known (the scene's Gaussians at the tags), nothing is looked for.
+  const RunResult given =
+      run(std::string("camsim ") + kScene + " --port-base 9100 --print-config --no-tags");
+  ASSERT_EQ(given.exit_code, 0) << given.out;
+  const auto g = nlohmann::json::parse(given.out);
+  EXPECT_FALSE(g.contains("tags"));
+  EXPECT_EQ(g["density"], nlohmann::json::parse(std::ifstream(kScene))["density"]);
+  EXPECT_EQ(run(std::string("camsim ") + kScene + " --no-tags").exit_code, 2);
 }
 
 TEST(CamsimCli, InputErrorsExitTwoNamingTheField) {

@@ -22,8 +22,8 @@ class CameraLinkCamsim : public ::testing::Test {
   static void SetUpTestSuite() {
     sim_ = new test::CamsimProcess(PTZCOV_BIN, test::demo_scene_path(), "cam1");
     ASSERT_TRUE(sim_->ready());
-    config_ =
-        new daemon::DaemonConfig(daemon::parse_config(nlohmann::json::parse(sim_->print_config())));
+    config_ = new daemon::DaemonConfig(
+        daemon::parse_config(nlohmann::json::parse(sim_->print_config(/*find_tags=*/false))));
     config_->loop.io_timeout_s = 2.0;
   }
   static void TearDownTestSuite() {

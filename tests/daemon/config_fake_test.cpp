@@ -19,8 +19,8 @@ using nlohmann::json;
 
 // camsim's printed configuration for the demo room, its cameras switched to the fake driver.
 json demo_fake_config() {
-  json doc =
-      camsim::ptzcovd_config(camsim::load_scene(test::demo_scene_path()), "127.0.0.1", 8081, {});
+  json doc = camsim::ptzcovd_config(camsim::load_scene(test::demo_scene_path()), "127.0.0.1", 8081,
+                                    {}, /*find_tags=*/false);
   for (auto& cam : doc["cameras"]) {
     cam["driver"] = "fake";
     for (const char* key : {"url", "user", "password"}) cam.erase(key);
@@ -38,8 +38,8 @@ std::string problems_of(const json& doc) {
 }
 
 TEST(ConfigFake, CamsimEntryWithDriverFakeAndNoAddressIsValid) {
-  const auto onvif = daemon::parse_config(
-      camsim::ptzcovd_config(camsim::load_scene(test::demo_scene_path()), "127.0.0.1", 8081, {}));
+  const auto onvif = daemon::parse_config(camsim::ptzcovd_config(
+      camsim::load_scene(test::demo_scene_path()), "127.0.0.1", 8081, {}, /*find_tags=*/false));
   const auto config = daemon::parse_config(demo_fake_config());
   ASSERT_EQ(config.cameras.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {

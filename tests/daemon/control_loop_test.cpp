@@ -22,7 +22,7 @@ namespace {
 const std::string kScene = test::demo_scene_path();
 
 daemon::DaemonConfig config_for(const test::CamsimProcess& sim) {
-  auto config = daemon::parse_config(nlohmann::json::parse(sim.print_config()));
+  auto config = daemon::parse_config(nlohmann::json::parse(sim.print_config(/*find_tags=*/false)));
   config.loop.io_timeout_s = 1.0;
   config.loop.settle_poll_s = 0.05;
   config.loop.settle_timeout_s = 10.0;

@@ -23,7 +23,7 @@ using namespace std::chrono_literals;
 const std::string kScene = test::demo_scene_path();
 
 json config_doc(const test::CamsimProcess& sim) {
-  json doc = json::parse(sim.print_config());
+  json doc = json::parse(sim.print_config(/*find_tags=*/false));
   doc["loop"] = {{"io_timeout_s", 1.0}, {"settle_poll_s", 0.05}, {"settle_timeout_s", 10.0},
                  {"rest_poll_s", 0.3},  {"retry_min_s", 0.2},    {"retry_max_s", 0.4}};
   return doc;

@@ -28,7 +28,7 @@ namespace websocket = beast::websocket;
 fs::path write_daemon_files(const CamsimProcess& sim, const fs::path& dir,
                             const json& loop_overrides) {
   fs::create_directories(dir);
-  json doc = json::parse(sim.print_config());
+  json doc = json::parse(sim.print_config(/*find_tags=*/false));
   doc["loop"] = {{"io_timeout_s", 1.0}, {"settle_poll_s", 0.05}, {"settle_timeout_s", 10.0},
                  {"rest_poll_s", 0.3},  {"retry_min_s", 0.2},    {"retry_max_s", 0.5}};
   for (const auto& [k, v] : loop_overrides.items()) doc["loop"][k] = v;

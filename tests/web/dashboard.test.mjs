@@ -148,7 +148,7 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
   let browser = null;
   try {
     const base = await freePortBase(3);
-    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config"],
+    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config", "--no-tags"],
                               { encoding: "utf8", timeout: 20000 });
     assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
     const configFile = path.join(tmp, "ptzcovd.json");

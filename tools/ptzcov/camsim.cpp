@@ -19,13 +19,14 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: ptzcov camsim SCENE.json [--port-base N] [--only ID[,ID]] [--bind 127.0.0.1]\n"
-    "                     [--print-config]\n"
+    "                     [--print-config [--no-tags]]\n"
     "\n"
     "Serves the scene's cameras as ONVIF devices over HTTP: camera i (from 0) on port\n"
     "N + i (default 8081), device service at /onvif/device_service. --only serves a\n"
     "subset on the same ports. --bind must be a loopback address. --print-config prints\n"
     "the ptzcovd configuration for these cameras and exits; for a scene with tags its\n"
-    "density is the base alone and its \"tags\" section makes ptzcovd scan for them.\n"
+    "density is the base alone and its \"tags\" section makes ptzcovd scan for them;\n"
+    "with --no-tags it is the scene's whole density and ptzcovd looks for no tags.\n"
     "Stops on SIGINT/SIGTERM.\n"
     "Fault injection: POST/DELETE http://HOST:PORT/camsim/fault (drivers/camsim/README.md).\n";
 
@@ -50,6 +51,7 @@ int run_camsim(Args args) {
   std::string scene_path, bind = "127.0.0.1", only;
   int port_base = 8081;
   bool print_config = false;
+  bool find_tags = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     auto value = [&](std::string_view flag) -> std::optional<std::string> {
@@ -78,6 +80,8 @@ int run_camsim(Args args) {
       bind = *v;
     } else if (a == "--print-config") {
       print_config = true;
+    } else if (a == "--no-tags") {
+      find_tags = false;
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + std::string(a));
     } else if (scene_path.empty()) {
@@ -112,9 +116,10 @@ int run_camsim(Args args) {
     start = comma + 1;
   }
 
+  if (!find_tags && !print_config) return usage_error("--no-tags goes with --print-config");
   if (print_config) {
     const std::string host = v6 ? "[" + bind + "]" : bind;
-    std::cout << camsim::ptzcovd_config(scene, host, port_base, served).dump(2) << "\n";
+    std::cout << camsim::ptzcovd_config(scene, host, port_base, served, find_tags).dump(2) << "\n";
     return 0;
   }
   try {

@@ -82,7 +82,7 @@ json tags_section(const Scene& scene) {
 }
 
 json ptzcovd_config(const Scene& scene, const std::string& host, int port_base,
-                    const std::vector<std::size_t>& served) {
+                    const std::vector<std::size_t>& served, bool find_tags) {
   json cameras = json::array();
   for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
     if (!served.empty() && std::find(served.begin(), served.end(), i) == served.end()) continue;
@@ -102,7 +102,7 @@ json ptzcovd_config(const Scene& scene, const std::string& host, int port_base,
                  {"model", scene.model},
                  {"density", scene.density},
                  {"cameras", cameras}};
-  if (!scene.tags.empty()) {
+  if (find_tags && !scene.tags.empty()) {
     config["density"]["gaussians"] = json::array();
     config["tags"] = tags_section(scene);
   }

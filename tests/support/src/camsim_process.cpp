@@ -36,9 +36,11 @@ bool CamsimProcess::restart() {
   return launch();
 }
 
-std::string CamsimProcess::print_config() const {
-  const Outcome o =
-      run({bin_, "camsim", scene_, "--port-base", std::to_string(port_base_), "--print-config"});
+std::string CamsimProcess::print_config(bool find_tags) const {
+  std::vector<std::string> args = {
+      bin_, "camsim", scene_, "--port-base", std::to_string(port_base_), "--print-config"};
+  if (!find_tags) args.push_back("--no-tags");
+  const Outcome o = run(args);
   return o.code == 0 ? o.out : std::string{};
 }
 

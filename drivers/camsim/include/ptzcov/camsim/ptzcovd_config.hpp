@@ -18,7 +18,8 @@
 //    "density": {"weight": W, "sigma": S},    (the scene's Gaussian at a tag, the first tag's that
 //                                              has one within 5 cm; else the paper's 10 and 0.8)
 //    "scan": {"on_start": true}}
-// A scene without tags keeps its density verbatim (base and Gaussians) and gets no "tags".
+// A scene without tags, or `find_tags` false (`--print-config --no-tags`: the density is known,
+// nothing is detected), keeps its density verbatim (base and Gaussians) and gets no "tags".
 #pragma once
 
 #include <cstddef>
@@ -33,7 +34,7 @@ namespace ptzcov::camsim {
 
 // `served`: camera indices (camera i listens on port_base + i); empty = all.
 nlohmann::json ptzcovd_config(const Scene& scene, const std::string& host, int port_base,
-                              const std::vector<std::size_t>& served);
+                              const std::vector<std::size_t>& served, bool find_tags = true);
 
 // The "tags" section above for the scene's tags (an empty scene gives an empty object).
 nlohmann::json tags_section(const Scene& scene);

@@ -20,8 +20,9 @@ class CamsimProcess {
   void kill() { process_->kill(); }
   // Starts it again on the same ports (after kill()); returns whether it became ready.
   bool restart();
-  // `ptzcov camsim scene --port-base N --print-config`: a ptzcovd configuration for it.
-  std::string print_config() const;
+  // `ptzcov camsim scene --port-base N --print-config [--no-tags]`: a ptzcovd configuration for
+  // it; without `find_tags` the scene's density is given and no tags are looked for.
+  std::string print_config(bool find_tags = true) const;
 
  private:
   bool launch();
