@@ -14,6 +14,8 @@ add_library(ptzcov_daemon
   src/service.cpp
   src/service_error.cpp
   src/service_loop.cpp
+  src/service_tags.cpp
+  src/tag_work.cpp
   src/state_document.cpp
   src/state_store.cpp
   src/tag_finder.cpp

@@ -258,6 +258,7 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
                       density,
                       {},
                       {},
+                      {},
                       {}};
   problems.check([&] {
     const fields::Json& cameras = fields::array(top.at("cameras"), "cameras");
@@ -283,6 +284,8 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
   });
   if (top.has("loop")) problems.check([&] { config.loop = parse_loop(top.object("loop")); });
   if (top.has("api")) problems.check([&] { config.api = parse_api(top.object("api"), problems); });
+  if (top.has("tags"))
+    problems.check([&] { config.tags = parse_tags(top.object("tags").json(), "tags"); });
   problems.check([&] { top.finish(); });
   if (!problems.empty()) throw ConfigError(std::move(problems.list()));
   return config;

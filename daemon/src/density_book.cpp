@@ -110,9 +110,11 @@ void DensityBook::replace(const json& doc, const DensityLimits& limits) {
     next.base_ = 0.0;
     j.read_non_negative("base", next.base_);
     limits.check_base(next.base_, "base");
-    // "events" is accepted and ignored so that what GET returns can be edited and PUT back:
-    // events are posted and expire on their own, a PUT never replaces them.
+    // "events" and "tags" are accepted and ignored so that what GET returns can be edited and
+    // PUT back: events are posted and expire on their own, tags are found by the cameras, and a
+    // PUT replaces neither.
     (void)j.find("events");
+    (void)j.find("tags");
     next.gaussians_.clear();
     if (const json* list = j.find("gaussians")) {
       f::array(*list, "gaussians");

@@ -8,6 +8,7 @@
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/fields/reader.hpp"
 #include "ptzcov/render/render.hpp"
+#include "ptzcov/vision/annotate.hpp"
 #include "service_impl.hpp"
 
 namespace ptzcov::daemon {
@@ -193,8 +194,75 @@ json Service::camera(const std::string& id) const {
 }
 
 json Service::density() const {
-  std::lock_guard lock(impl_->mutex);
-  return shown_density(impl_->accepted.density);
+  json d;
+  {
+    std::lock_guard lock(impl_->mutex);
+    d = shown_density(impl_->accepted.density);
+  }
+  d["tags"] = impl_->tags.density_components();
+  return d;
+}
+
+json Service::tags() const {
+  return {{"tags", impl_->tags.tags_list()}};
+}
+
+json Service::scan() const {
+  return impl_->tags.scan_document();
+}
+
+json Service::start_scan() {
+  json doc = impl_->tags.request_scan();
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->wake.notify_all();
+  }
+  impl_->announce_scan();
+  return doc;
+}
+
+json Service::cancel_scan() {
+  json doc = impl_->tags.cancel_scan();
+  impl_->announce_scan();
+  return doc;
+}
+
+std::shared_ptr<const std::string> Service::snapshot(const std::string& camera_id,
+                                                     bool annotate) const {
+  std::size_t index = 0;
+  {
+    std::lock_guard lock(impl_->mutex);
+    (void)impl_->accepted.config.redacted_camera(camera_id);  // kNotFound for an unknown id
+    const auto& cameras = impl_->accepted.config.config().cameras;
+    while (index < cameras.size() && cameras[index].id != camera_id) ++index;
+  }
+  const auto finder = impl_->tags.finder();
+  if (!finder) {
+    throw ServiceError(ErrorKind::kUnavailable,
+                       "no snapshots: no tags are configured (the \"tags\" section)");
+  }
+  const auto outcomes = finder->outcomes();
+  const auto it = outcomes.find(camera_id);
+  if (it == outcomes.end() || !it->second.jpeg || it->second.jpeg->empty()) {
+    throw ServiceError(ErrorKind::kUnavailable,
+                       "camera \"" + camera_id + "\" has taken no snapshot yet");
+  }
+  const LookOutcome& look = it->second;
+  if (!look.error.empty()) {
+    throw ServiceError(
+        ErrorKind::kUnavailable,
+        "camera \"" + camera_id + "\"'s latest snapshot was unusable: " + look.error);
+  }
+  if (!annotate) return std::make_shared<const std::string>(look.jpeg->begin(), look.jpeg->end());
+  vision::AnnotateOptions options;
+  options.colour = vision::camera_colour(index);
+  const vision::AnnotatedImage drawn = vision::annotate(*look.jpeg, look.detections, options);
+  if (!drawn.ok()) {
+    throw ServiceError(
+        ErrorKind::kUnavailable,
+        "camera \"" + camera_id + "\"'s latest snapshot is not an image: " + drawn.error);
+  }
+  return std::make_shared<const std::string>(drawn.jpeg.begin(), drawn.jpeg.end());
 }
 
 namespace {

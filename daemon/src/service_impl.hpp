@@ -22,11 +22,22 @@
 #include "ptzcov/daemon/service.hpp"
 #include "ptzcov/daemon/state_document.hpp"
 #include "ptzcov/daemon/state_store.hpp"
+#include "tag_work.hpp"
 
 namespace ptzcov::daemon {
 
 // The stream's message types ({"type": ...}); see Service::subscribe.
-enum class MessageType { kState, kIteration, kControl, kCamera, kDensity, kConfig, kLoopError };
+enum class MessageType {
+  kState,
+  kIteration,
+  kControl,
+  kCamera,
+  kDensity,
+  kConfig,
+  kLoopError,
+  kTags,
+  kScan,
+};
 const char* to_string(MessageType type) noexcept;
 
 // A stream message: {"type": type} with `fields` merged in, serialized once for every client.
@@ -80,6 +91,12 @@ struct Service::Impl {
   void publish(const IterationReport* report, const DaemonConfig& config, const ControlLoop* loop,
                Publication kind);
   void broadcast(std::shared_ptr<const std::string> message);
+  // The loop's tag work (service_tags.cpp): the scan, which the loop waits for; the operators'
+  // density with the tags' components added; the stream's "tags" and "scan" messages.
+  void scan_tags();
+  coverage::Density with_tags(coverage::Density density) const;
+  void announce_tags();
+  void announce_scan();
   // Calls every target with every message, in order; the caller holds delivery_mutex.
   void call_subscribers(const std::vector<Subscriber>& targets,
                         const std::vector<std::shared_ptr<const std::string>>& messages);
@@ -116,6 +133,10 @@ struct Service::Impl {
   std::map<std::uint64_t, Subscriber> subscribers;
   std::uint64_t next_subscriber = 1;
   ServiceMetrics metrics;
+
+  // The finder, the scan and the tag documents. Its lock and the finder's are taken with none
+  // of the above held (they come last in the lock order).
+  TagWork tags;
 
   std::unique_ptr<ControlLoop> loop;
   std::thread thread;

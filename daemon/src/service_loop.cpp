@@ -38,6 +38,8 @@ void Service::start() {
     density_revision = s.accepted.density_revision;
   }
   s.stall_limit_s.store(config->loop.stall_limit_s());
+  s.tags.configure(config->tags);
+  config->density = s.with_tags(std::move(config->density));
   s.loop = std::make_unique<ControlLoop>(std::move(*config), s.options.factory, s.options.engine);
   s.beat();
   s.thread = std::thread(
@@ -52,6 +54,7 @@ void Service::stop() {
     s.wake.notify_all();
   }
   if (s.loop) s.loop->cancel();
+  (void)s.tags.cancel_scan();  // a scan's cameras finish the view in hand
   if (s.thread.joinable()) s.thread.join();
   s.heartbeat.store(0);
 }
@@ -85,15 +88,29 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
   bool at_rest = false;
   bool published_paused = false;
   SteadyClock::time_point next_due = SteadyClock::now();
+  SteadyClock::time_point next_look = SteadyClock::now();
+  std::uint64_t seen_tags = 0;  // the finder's revision the loop's density has
+  std::shared_ptr<const TagFinder> seen_finder = tags.finder();
+  if (seen_finder) seen_tags = seen_finder->revision();
   std::optional<IterationReport> last;
   while (true) {
     beat();
     expire_events();
+    // The tags' side, decided with none of the service's locks held (TagWork's come last).
+    const std::shared_ptr<TagFinder> finder = tags.finder();
+    if (finder) finder->forget(unix_ms_now());
+    const bool tags_changed = finder != seen_finder || (finder && finder->revision() != seen_tags);
+    const bool scan_due = tags.scan_pending();
+    const double recheck_s = tags.config().recheck_period_s;
+    const bool look_due =
+        finder && recheck_s > 0.0 && at_rest && SteadyClock::now() >= next_look && !scan_due;
     std::optional<DaemonConfig> config;
-    bool config_changed = false, density_changed = false;
+    std::optional<coverage::Density> density;
+    bool config_changed = false, density_changed = false, paused_now = false;
     {
       std::unique_lock lock(mutex);
       if (stopping) return;
+      paused_now = paused;
       if (paused != published_paused) {
         published_paused = paused;
         lock.unlock();
@@ -109,12 +126,14 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
           go = true;
         }
       } else {
-        go = config_changed || density_changed || !at_rest || SteadyClock::now() >= next_due;
+        go = config_changed || density_changed || tags_changed || scan_due || look_due ||
+             !at_rest || SteadyClock::now() >= next_due;
       }
       if (!go) {
         SteadyClock::time_point until =
             std::min(paused ? SteadyClock::time_point::max() : next_due,
                      SteadyClock::now() + heartbeat_period(stall_limit_s.load()));
+        if (finder && recheck_s > 0.0 && !paused) until = std::min(until, next_look);
         if (const auto expiry = accepted.density.next_expiry_ms()) {
           const auto in =
               std::chrono::milliseconds(std::max<std::int64_t>(0, *expiry - unix_ms_now()));
@@ -123,20 +142,46 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
         wake.wait_until(lock, until);
         continue;
       }
-      if (config_changed || density_changed) {
+      if (config_changed) {
         config = accepted.config.config();
-        config->density = accepted.density.effective();
         seen_config = accepted.config_revision;
+      }
+      if (config_changed || density_changed || tags_changed || scan_due) {
+        density = accepted.density.effective();
         seen_density = accepted.density_revision;
       }
     }
     try {
       if (config_changed) {
         stall_limit_s.store(config->loop.stall_limit_s());
+        tags.configure(config->tags);
+        config->density = with_tags(std::move(*density));
+        density.reset();
         loop->reconfigure(std::move(*config), options.factory);
         last.reset();  // its cameras may no longer be the configured ones
-      } else if (density_changed) {
-        loop->set_density(std::move(config->density));
+      }
+      // The loop waits for the scan: the law runs on the density the scan found.
+      if (scan_due && !paused_now) scan_tags();
+      if (look_due) {
+        tags.note_look(loop->look(*finder, unix_ms_now()));
+        next_look = SteadyClock::now() + seconds(recheck_s);
+      }
+      const std::shared_ptr<TagFinder> now_finder = tags.finder();
+      const std::uint64_t now_tags = now_finder ? now_finder->revision() : 0;
+      if (now_finder != seen_finder || now_tags != seen_tags) {
+        seen_finder = now_finder;
+        seen_tags = now_tags;
+        announce_tags();
+        if (!density) {
+          std::lock_guard lock(mutex);
+          density = accepted.density.effective();
+          seen_density = accepted.density_revision;
+        }
+      }
+      if (density) loop->set_density(with_tags(std::move(*density)));
+      if (look_due && !density && at_rest) {
+        // Nothing changed: the cameras stay at rest and the iteration below is not needed.
+        continue;
       }
       IterationReport report = loop->step();
       last = std::move(report);
@@ -187,6 +232,13 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
   }
   auto snap = std::make_shared<Snapshot>();
   snap->state = state_document(config, report, flags);
+  snap->state["tags"] = tags.tags_list();
+  snap->state["scan"] = tags.scan_document();
+  const auto snapshot_errors = tags.camera_problems();
+  for (auto& c : snap->state["cameras"]) {
+    const auto it = snapshot_errors.find(c["id"].get<std::string>());
+    c["snapshot_error"] = it == snapshot_errors.end() ? json(nullptr) : json(it->second);
+  }
   snap->state_text = std::make_shared<const std::string>(snap->state.dump());
   snap->model = config.model;
   if (control_loop && report) {
@@ -275,6 +327,10 @@ const char* to_string(MessageType type) noexcept {
       return "config";
     case MessageType::kLoopError:
       return "loop_error";
+    case MessageType::kTags:
+      return "tags";
+    case MessageType::kScan:
+      return "scan";
   }
   return "state";
 }

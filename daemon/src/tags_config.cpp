@@ -1,6 +1,8 @@
 // The "tags" section, read with fields::Object so that an unknown member is refused by name.
 #include "ptzcov/daemon/tags_config.hpp"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/fields/reader.hpp"
@@ -43,6 +45,12 @@ double TagsConfig::size_of(const std::string& family, int id) const {
     if (!s.id) family_size = s.size_m;
   }
   return family_size > 0.0 ? family_size : size_m;
+}
+
+double TagsConfig::smallest_size() const {
+  double size = size_m;
+  for (const auto& s : sizes) size = size > 0.0 ? std::min(size, s.size_m) : s.size_m;
+  return size;
 }
 
 TagsConfig parse_tags(const nlohmann::json& section, const std::string& path) {

@@ -31,7 +31,7 @@ constexpr double kStepS = 0.2;  // fake time per camera call: a move takes a few
 // The demo room: each camera fake, starting where camsim starts it and turning at its speeds.
 daemon::DaemonConfig demo_fake_config(const std::function<void(json&)>& edit) {
   const camsim::Scene scene = camsim::load_scene(test::demo_scene_path());
-  json doc = camsim::ptzcovd_config(scene, "127.0.0.1", 8081, {});
+  json doc = camsim::ptzcovd_config(scene, "127.0.0.1", 8081, {}, /*find_tags=*/false);
   for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
     json& cam = doc["cameras"][i];
     const camsim::SimCamera& sim = scene.cameras[i];
@@ -237,7 +237,8 @@ TEST(ControlLoopFake, AScanVisitsEveryPlannedViewAndFindsBothTags) {
   EXPECT_GT(rig.progress.planned.load(), 20);
   EXPECT_EQ(rig.progress.done.load(), rig.progress.planned.load());
   EXPECT_EQ(report.submitted, rig.progress.planned.load() + 3);  // and the first look of each
-  EXPECT_TRUE(report.problems.empty()) << report.problems.front();
+  EXPECT_TRUE(report.problems.empty())
+      << report.problems.front().camera << ": " << report.problems.front().reason;
   const camsim::Scene scene = camsim::load_scene(test::demo_scene_path());
   const auto found = rig.finder.tags();
   ASSERT_EQ(found.size(), 2u);
@@ -259,7 +260,8 @@ TEST(ControlLoopFake, ALookQueuesOneSnapshotAtRestPerCamera) {
   TagRig rig;
   const auto report = rig.loop.look(rig.finder, 1000);
   EXPECT_EQ(report.submitted, 3);
-  EXPECT_TRUE(report.problems.empty()) << report.problems.front();
+  EXPECT_TRUE(report.problems.empty())
+      << report.problems.front().camera << ": " << report.problems.front().reason;
   rig.finder.drain();
   const auto outcomes = rig.finder.outcomes();
   ASSERT_EQ(outcomes.size(), 3u);

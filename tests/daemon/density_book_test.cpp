@@ -88,6 +88,8 @@ TEST(DensityBook, WhatGetReturnsCanBePutBackAndKeepsTheEvents) {
   doc.erase("next_id");
   doc["base"] = 2.0;
   doc["events"] = json::array();  // ignored: a PUT never removes events
+  // What GET /density adds: the tags' components, found by the cameras, never PUT.
+  doc["tags"] = json::parse(R"([{"id": "tag36h11:0", "source": "tag", "mean": [1, 1, 0]}])");
   book.replace(doc);
   EXPECT_EQ(book.base(), 2.0);
   EXPECT_EQ(book.gaussians().size(), 1u);

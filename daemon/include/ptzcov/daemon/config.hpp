@@ -13,6 +13,7 @@
 #include "ptzcov/coverage/density.hpp"
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/grid.hpp"
+#include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/fake/fake_options.hpp"
 
@@ -92,6 +93,7 @@ struct DaemonConfig {
   std::vector<CameraConfig> cameras;
   LoopConfig loop;
   ApiConfig api;
+  TagsConfig tags;  // disabled without a "tags" section: the density is the operators' alone
 };
 
 class ConfigError : public std::runtime_error {

@@ -56,10 +56,17 @@ struct IterationReport {
   double seconds = 0.0;          // the whole iteration, I/O and settling included
 };
 
+// A camera's snapshot that gave the finder nothing, and why.
+struct LookProblem {
+  std::string camera;
+  std::string reason;
+  bool snapshot = false;  // the snapshot itself failed or was unusable (else: the plan, the queue)
+};
+
 // What a round of snapshots for tag detection did.
 struct LookReport {
   int submitted = 0;                  // looks queued on the finder
-  std::vector<std::string> problems;  // "<camera id>: <why it gave none>", in camera order
+  std::vector<LookProblem> problems;  // in camera order
 };
 
 // A scan's progress, read from any thread while it runs.
@@ -81,11 +88,14 @@ class ControlLoop {
   // Re-check: every online camera takes a snapshot at rest at its current pose, queued on
   // `finder`. Returns without waiting for the detections.
   LookReport look(TagFinder& finder, std::int64_t now_ms);
-  // Scan: every online camera, concurrently, visits the views vision::plan_scan gives for it over
-  // the site's floor (the image size is its first snapshot's) and queues a snapshot at rest at
-  // each, until all are visited or `cancel` is set. `clock_ms` stamps the looks (Unix ms).
+  // Scan: every camera, concurrently, is read (connected if need be: a scan may come first),
+  // visits the views vision::plan_scan gives for it over the site's floor (the image size is its
+  // first snapshot's), queuing a snapshot at rest at each, until all are visited or `cancel` is
+  // set, and goes back to the pose it was read at. `clock_ms` stamps the looks (Unix ms) and
+  // `on_view` is told of each view visited; both are called from every camera's thread at once.
   LookReport scan(TagFinder& finder, const TagsConfig& tags, ScanProgress& progress,
-                  const std::atomic<bool>& cancel, const std::function<std::int64_t()>& clock_ms);
+                  const std::atomic<bool>& cancel, const std::function<std::int64_t()>& clock_ms,
+                  const std::function<void()>& on_view = {});
 
   void set_density(coverage::Density density);
   // A new configuration: cameras reached the same way keep their connection and state, the

@@ -90,8 +90,29 @@ class Service {
   nlohmann::json cameras() const;                      // GET /cameras: {"cameras": [...]}
   nlohmann::json camera(const std::string& id) const;  // throws ServiceError kNotFound
   // GET /density: {"base", "gaussians": [{"id", "mean", "sigma", "weight"}],
-  //                "events": [{"id", "mean", "sigma", "weight", "ttl_s", "expires_at"}]}
+  //                "events": [{"id", "mean", "sigma", "weight", "ttl_s", "expires_at"}],
+  //                "tags": [{"id": "<family>:<id>", "source": "tag", "mean", "sigma", "weight"}]}
+  // The tags' components are the cameras' finding: a PUT neither sets nor removes them.
   nlohmann::json density() const;
+  // GET /tags: {"tags": [{"family", "id", "size_m", "position", "uncertainty_m", "seen_by",
+  // "last_seen_ms"}]}: empty without a "tags" section.
+  nlohmann::json tags() const;
+  // GET /scan: {"state": "idle" | "pending" | "scanning" | "done" | "cancelled", "cancelling",
+  // "views_planned", "views_done", "tags_found", "requested_ms", "started_ms", "finished_ms",
+  // "problems": [{"camera", "reason"}]}.
+  nlohmann::json scan() const;
+  // POST /scan: the loop scans before its next iteration (a scan running goes on), then
+  // resumes on the density found; while paused, the scan waits for resume. Throws kConflict
+  // without a "tags" section. DELETE /scan: a pending scan is dropped, a running one stops after
+  // each camera's view in hand. Both return GET /scan.
+  nlohmann::json start_scan();
+  nlohmann::json cancel_scan();
+  // GET /cameras/{id}/snapshot: the JPEG of the camera's latest look (scan or re-check), as the
+  // camera sent it, or with `annotate` its tags outlined in the camera's colour (the dashboard's
+  // and the coverage picture's, by the camera's place in the configuration). Throws kNotFound for
+  // an unknown camera, kUnavailable before its first look or when that look was not an image.
+  std::shared_ptr<const std::string> snapshot(const std::string& camera_id,
+                                              bool annotate = false) const;
   // GET /coverage: the owner/quality raster at the measured poses of the last iteration. JSON:
   // {"iteration", "H", "resolution": [nx, ny, nz], "site_resolution", "min", "max",
   //  "camera_ids", "owner": [...], "quality": [...]}

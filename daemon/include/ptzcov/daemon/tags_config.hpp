@@ -19,6 +19,8 @@ struct TagSize {
   std::string family;
   std::optional<int> id;
   double size_m = 0.0;
+
+  bool operator==(const TagSize&) const = default;
 };
 
 struct TagsConfig {
@@ -42,6 +44,10 @@ struct TagsConfig {
 
   // The size of a tag; 0 when none is configured for it (it is then ignored).
   double size_of(const std::string& family, int id) const;
+  // The smallest size configured: the one a scan's zoom must decode at the far side.
+  double smallest_size() const;
+
+  bool operator==(const TagsConfig&) const = default;
 };
 
 // Throws fields::FieldError naming the member ("tags.density.sigma", ...) and the reason.

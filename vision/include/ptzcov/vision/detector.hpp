@@ -21,6 +21,8 @@ struct DetectorOptions {
   double decode_sharpening = 0.25;
   int threads = 1;      // the library's own worker threads, 1..64
   int max_hamming = 2;  // bit errors corrected, 0..3 (more costs memory)
+
+  bool operator==(const DetectorOptions&) const = default;
 };
 
 // "field: reason" for the first bad option, empty when valid.
