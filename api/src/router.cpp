@@ -146,6 +146,22 @@ Response post_event(Call& c) {
   return created(c.service.add_event(c.body), {});
 }
 
+Response get_tags(Call& c) {
+  return json_response(200, c.service.tags());
+}
+Response get_scan(Call& c) {
+  return json_response(200, c.service.scan());
+}
+// 202: the scan runs on the loop; GET /scan and the stream's "scan" messages follow it.
+Response post_scan(Call& c) {
+  Response r = json_response(202, c.service.start_scan());
+  r.headers.emplace_back("Location", std::string(kApiPrefix) + "/scan");
+  return r;
+}
+Response delete_scan(Call& c) {
+  return json_response(200, c.service.cancel_scan());
+}
+
 Response pause(Call& c) {
   c.service.pause();
   return json_response(200, {{"paused", true}});
@@ -222,6 +238,24 @@ Response get_coverage(Call& c) {
   });
 }
 
+// An annotated snapshot is decoded, drawn on and encoded again: on the render queue, as the
+// coverage picture, so that the handlers never wait behind it.
+Response get_snapshot(Call& c) {
+  const auto annotate = query_param(c.query, "annotate").value_or("0");
+  if (annotate != "0" && annotate != "1") throw daemon::invalid("annotate", "expected 0 or 1");
+  const auto jpeg = [](std::shared_ptr<const std::string> bytes) {
+    Response r;
+    r.content_type = "image/jpeg";
+    r.body = std::move(bytes);
+    return r;
+  };
+  if (annotate == "0") return jpeg(c.service.snapshot(c.params.at(0)));
+  daemon::Service& service = c.service;
+  return defer(c, "snapshot:" + c.params.at(0), [&service, id = c.params.at(0), jpeg] {
+    return jpeg(service.snapshot(id, /*annotate=*/true));
+  });
+}
+
 Response get_openapi(Call&) {
   static const auto doc = std::make_shared<const std::string>(openapi_document());
   Response r;
@@ -257,11 +291,16 @@ const std::vector<Route>& routes() {
       {{"GET", p("/cameras/{id}"), viewer}, get_camera},
       {{"PUT", p("/cameras/{id}"), admin, true}, put_camera},
       {{"DELETE", p("/cameras/{id}"), admin}, delete_camera},
+      {{"GET", p("/cameras/{id}/snapshot"), viewer}, get_snapshot},
       {{"GET", p("/density"), viewer}, get_density},
       {{"PUT", p("/density"), op, true}, put_density},
       {{"POST", p("/density/gaussians"), op, true}, post_gaussian},
       {{"DELETE", p("/density/gaussians/{id}"), op}, delete_gaussian},
       {{"POST", p("/events"), op, true}, post_event},
+      {{"GET", p("/tags"), viewer}, get_tags},
+      {{"GET", p("/scan"), viewer}, get_scan},
+      {{"POST", p("/scan"), op}, post_scan},
+      {{"DELETE", p("/scan"), op}, delete_scan},
       {{"POST", p("/control/pause"), op}, pause},
       {{"POST", p("/control/resume"), op}, resume},
       {{"POST", p("/control/step"), op}, step},
