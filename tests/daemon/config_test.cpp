@@ -26,6 +26,35 @@ TEST(Config, CommentedExampleParses) {
   EXPECT_EQ(config.api.port, 8080);
   EXPECT_EQ(config.grid.cell_count(), 50 * 65 * 40);
   EXPECT_DOUBLE_EQ(config.cameras[0].params.kappa, 15.0);
+  // Its tags section is the demo's: 0.35 m tag36h11, the paper's (33).
+  EXPECT_TRUE(config.tags.enabled);
+  EXPECT_EQ(config.tags.size_of("tag36h11", 0), 0.35);
+  EXPECT_EQ(config.tags.weight, 10.0);
+  EXPECT_EQ(config.tags.sigma, 0.8);
+  EXPECT_TRUE(config.tags.scan_on_start);
+}
+
+// The tags section is checked with the rest: every problem, by field; none means no tags.
+TEST(Config, TagsSectionIsValidatedByFieldWithTheRest) {
+  json doc =
+      json::parse(std::ifstream(std::string(PTZCOV_SOURCE_DIR) + "/config/ptzcovd.example.json"),
+                  nullptr, true, /*ignore_comments=*/true);
+  doc.erase("tags");
+  EXPECT_FALSE(daemon::parse_config(doc).tags.enabled);
+  doc["tags"] = json::parse(R"({"size_m": 0.2, "recheck_period_s": 2})");
+  const auto tags = daemon::parse_config(doc).tags;
+  EXPECT_TRUE(tags.enabled);
+  EXPECT_EQ(tags.recheck_period_s, 2.0);
+  doc["tags"]["density"] = {{"sigma", -1}};
+  doc["api"] = {{"max_connections", 0}};
+  try {
+    daemon::parse_config(doc);
+    FAIL() << "accepted";
+  } catch (const daemon::ConfigError& e) {
+    std::vector<std::string> fields;
+    for (const auto& p : e.problems()) fields.push_back(p.field);
+    EXPECT_EQ(fields, (std::vector<std::string>{"api.max_connections", "tags.density.sigma"}));
+  }
 }
 
 // The simulator's printed configuration is a valid daemon configuration (a real process).

@@ -191,11 +191,12 @@ TEST(PtzcovdLifecycle, CheckConfigListsEveryProblemByField) {
   const fs::path dir = fresh_dir("check");
   std::ofstream(dir / "bad.json")
       << R"({"environment": {"min": [0,0,0], "max": [1,1], "resolution": [2,2,2]},
-    "model": {"sensing": "sideways"}, "density": {"base": -1}, "cameras": [{"id": "a b"}], "extra": 1})";
+    "model": {"sensing": "sideways"}, "density": {"base": -1}, "cameras": [{"id": "a b"}], "extra": 1,
+    "tags": {"families": ["tag99h1"], "size_m": 0.35, "density": {"sigma": 0}}})";
   const auto bad = test::run({PTZCOVD_BIN, "--check-config", (dir / "bad.json").string()});
   EXPECT_EQ(bad.code, 2);
-  for (const char* field :
-       {"environment.max", "model.sensing", "density.base", "cameras[0].id", "extra"})
+  for (const char* field : {"environment.max", "model.sensing", "density.base", "cameras[0].id",
+                            "extra", "tags.families[0]: unknown AprilTag family \"tag99h1\""})
     EXPECT_NE(bad.err.find(field), std::string::npos) << field << " not in:\n" << bad.err;
   const auto good = test::run({PTZCOVD_BIN, "--check-config",
                                std::string(PTZCOV_SOURCE_DIR) + "/config/ptzcovd.example.json"});
