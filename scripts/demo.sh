@@ -5,8 +5,10 @@
 #  2. serves the demo room's three simulated ONVIF cameras on 127.0.0.1:8081-8083 and probes
 #     each one with the real ONVIF driver;
 #  3. runs ptzcovd on them (API and dashboard on 127.0.0.1:8080, or $PTZCOV_DEMO_PORT) and
-#     prints the dashboard's URL; Ctrl-C stops everything (--once: stop once the cameras are at
-#     rest, after printing the state).
+#     prints the dashboard's URL: the paper's section V experiment, the daemon starting on the
+#     base density alone, scanning the room, finding the two tags and converging on the density
+#     they give; Ctrl-C stops everything (--once: stop once the cameras are at rest after the
+#     scan, after printing the tags found and the state).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 once=0
@@ -75,11 +77,15 @@ echo "   log:       $out/ptzcovd.log"
 state() { curl -sf -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/state"; }
 if [ $once = 1 ]; then
   for _ in $(seq 600); do
-    state | python3 -c 'import json, sys; sys.exit(0 if json.load(sys.stdin)["converged"] else 1)' && break
+    state | python3 -c 'import json, sys; s = json.load(sys.stdin); sys.exit(0 if s["converged"] and s["scan"]["state"] in ("done", "idle") else 1)' && break
     sleep 0.1
   done
   state | python3 -c 'import json, sys
 s = json.load(sys.stdin)
+scan = s["scan"]
+print("   scan %s: %d of %d views, %d tags" % (scan["state"], scan["views_done"], scan["views_planned"], scan["tags_found"]))
+for t in s["tags"]:
+    print("   %s:%d at (%.3f, %.3f, %.3f) m, +- %.1f mm, seen by %s" % (t["family"], t["id"], *t["position"], 1e3 * t["uncertainty_m"], ", ".join(t["seen_by"])))
 print("   iteration %d, H %.4f, %s" % (s["iteration"], s["H"] or 0, "at rest" if s["converged"] else "moving"))
 for c in s["cameras"]:
     print("   %-5s %-7s half-angle %5.2f deg, cell mass %.3f" % (c["id"], c["status"], c["half_angle_deg"] or 0, c["cell_mass"]))'
