@@ -3,137 +3,16 @@
 // daemon's own API. Everything runs on 127.0.0.1; the page may load nothing else.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, spawnSync } from "node:child_process";
+import { spawnSync } from "node:child_process";
 import { randomBytes } from "node:crypto";
 import fs from "node:fs";
-import net from "node:net";
 import os from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
-
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const SOURCE = process.env.PTZCOV_SOURCE_DIR || path.resolve(HERE, "../..");
-const PTZCOV = process.env.PTZCOV_BIN || path.join(SOURCE, "build/tools/ptzcov/ptzcov");
-const PTZCOVD = process.env.PTZCOVD_BIN || path.join(SOURCE, "build/tools/ptzcovd/ptzcovd");
-const CHROMIUM = process.env.PTZCOV_CHROMIUM || "/usr/bin/chromium";
-const OUTPUT = process.env.PTZCOV_TEST_OUTPUT || os.tmpdir();
-const SCENE = path.join(SOURCE, "config/demo-scene.json");
-const WEB_ROOT = path.join(SOURCE, "web");
-
-// ---- child processes: every one is killed on every way out -------------------------------
-
-const children = new Set();
-const tmpDirs = new Set();
-
-function killAll(signal = "SIGKILL") {
-  for (const child of children) {
-    if (child.exitCode === null && child.signalCode === null) {
-      try {
-        child.kill(signal);
-      } catch {
-        // already gone
-      }
-    }
-  }
-}
-process.on("exit", () => {
-  killAll();
-  for (const dir of tmpDirs) fs.rmSync(dir, { recursive: true, force: true });
-});
-for (const sig of ["SIGINT", "SIGTERM", "SIGHUP"]) {
-  process.on(sig, () => {
-    killAll();
-    process.exit(1);
-  });
-}
-
-// Starts a process and resolves once `ready` matches its output (stdout or stderr).
-function start(name, bin, args, ready, timeoutMs = 20000) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(bin, args, { stdio: ["ignore", "pipe", "pipe"] });
-    children.add(child);
-    child.log = "";
-    let done = false;
-    const timer = setTimeout(() => {
-      if (done) return;
-      done = true;
-      reject(new Error(name + " did not get ready in " + timeoutMs + " ms:\n" + child.log));
-    }, timeoutMs);
-    const onData = (chunk) => {
-      child.log += chunk;
-      if (child.log.length > 200000) child.log = child.log.slice(-100000);
-      const m = ready.exec(child.log);
-      if (m && !done) {
-        done = true;
-        clearTimeout(timer);
-        resolve({ child, match: m });
-      }
-    };
-    child.stdout.on("data", onData);
-    child.stderr.on("data", onData);
-    child.on("error", (e) => {
-      if (done) return;
-      done = true;
-      clearTimeout(timer);
-      reject(new Error(name + ": " + e.message));
-    });
-    child.on("exit", (code, signal) => {
-      children.delete(child);
-      if (done) return;
-      done = true;
-      clearTimeout(timer);
-      reject(new Error(name + " exited early (" + (code ?? signal) + "):\n" + child.log));
-    });
-  });
-}
-
-async function stop(child) {
-  if (!child || child.exitCode !== null || child.signalCode !== null) return;
-  const exited = new Promise((resolve) => child.once("exit", resolve));
-  child.kill("SIGTERM");
-  const timer = setTimeout(() => child.kill("SIGKILL"), 5000);
-  await exited;
-  clearTimeout(timer);
-}
-
-function portFree(port) {
-  return new Promise((resolve) => {
-    const srv = net.createServer();
-    srv.once("error", () => resolve(false));
-    srv.listen(port, "127.0.0.1", () => srv.close(() => resolve(true)));
-  });
-}
-
-async function freePortBase(count) {
-  for (let attempt = 0; attempt < 100; ++attempt) {
-    const base = 20000 + Math.floor(Math.random() * 40000);
-    let ok = true;
-    for (let i = 0; i < count && ok; ++i) ok = await portFree(base + i);
-    if (ok) return base;
-  }
-  throw new Error("no free loopback port range");
-}
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-// Polls `fn` until it returns a truthy value; fails with `what` and the last value otherwise.
-async function until(what, fn, timeoutMs = 20000) {
-  const end = Date.now() + timeoutMs;
-  let last;
-  for (;;) {
-    try {
-      last = await fn();
-      if (last) return last;
-    } catch (e) {
-      last = e;
-    }
-    if (Date.now() > end) assert.fail("timed out waiting for " + what + " (last: " + String(last) + ")");
-    await sleep(200);
-  }
-}
-
-const near = (a, b, tol) => Math.abs(a - b) <= tol;
+import {
+  CHROMIUM, OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop, tmpDirs,
+  until,
+} from "./harness.mjs";
 
 // ---- the test ------------------------------------------------------------------------------
 
