@@ -101,15 +101,15 @@ export async function sendJson(method, path, body) {
   return text ? JSON.parse(text) : null;
 }
 
-export async function getBlob(path) {
-  return (await send("GET", path, undefined, "image/png")).blob();
+export async function getBlob(path, accept = "image/png") {
+  return (await send("GET", path, undefined, accept)).blob();
 }
 
 // ---- the banner -----------------------------------------------------------------------------
 
 const ROLE_HINT = {
   401: "the token is missing or not valid: enter one above",
-  403: "this token's role may not do that (density, events and control need operator; config needs admin)",
+  403: "this token's role may not do that (density, events, control and scans need operator; config needs admin)",
 };
 
 export function describe(error) {

@@ -1,11 +1,14 @@
 // The dashboard: loads config, density and state over REST, then follows the stream; renders
-// the loop summary, the camera table and the controls, and wires the views and the editor.
+// the loop summary, the camera table and the controls, and wires the views, the editor, the
+// tags panel and the cameras' snapshots.
 
 import {
   ApiError, clearMessage, getBlob, getJson, getToken, initBanner, initToken, sendJson,
   setToken, showError, showMessage,
 } from "./api.js";
 import { DensityPanel } from "./density.js";
+import { ScanPanel } from "./scan.js";
+import { SnapshotPanel } from "./snapshots.js";
 import { Stream } from "./stream.js";
 import { HChart, TopView, cameraColour, fmt, formatH } from "./view.js";
 
@@ -30,6 +33,8 @@ const view = new TopView($("topview"), {
 });
 const chart = new HChart($("hchart"), 200);
 const density = new DensityPanel({ onChange: (d) => view.setDensity(d) });
+const scan = new ScanPanel();
+const snapshots = new SnapshotPanel($("snapshots"), $("snapshots-note"));
 const stream = new Stream({
   indicator: $("connection"),
   indicatorText: $("connection-text"),
@@ -73,7 +78,37 @@ function applyState(s) {
   renderCameras(s.cameras);
   renderLegend(s.cameras);
   view.setState(s);
+  if (Array.isArray(s.tags)) applyTags(s.tags);
+  if (s.scan) applyScan(s.scan);
+  snapshots.setCameras(s.cameras);
   maybeRefreshCoverage();
+}
+
+// The found tags changed (found, moved, forgotten): so did some camera's annotated look.
+let tagsKey = "";
+function applyTags(tags) {
+  if (state) state.tags = tags;
+  view.setTags(tags);
+  scan.setTags(tags);
+  // The state repeats the list every iteration (last_seen_ms moving on): only a change of which
+  // tags there are, or where, calls for new pictures.
+  const key = JSON.stringify(tags.map((t) => [t.family, t.id, t.position, t.seen_by]));
+  if (key !== tagsKey) {
+    tagsKey = key;
+    snapshots.invalidate();
+  }
+}
+
+// Every view a scan visits is a new look of one camera; the end of a scan too.
+let scanKey = "";
+function applyScan(s) {
+  if (state) state.scan = s;
+  scan.setScan(s);
+  const key = [s.state, s.views_done, s.requested_ms, s.finished_ms].join();
+  if (key !== scanKey) {
+    scanKey = key;
+    snapshots.invalidate();
+  }
 }
 
 // The stream delivers states in order, but a GET /state answer can arrive after a newer stream
@@ -144,7 +179,8 @@ function renderLegend(cameras) {
     ul.append(li);
   });
   const note = document.createElement("li");
-  note.textContent = "dot: camera; arrow: view axis; small ring: its target; grey circles: Gaussians (1 σ); dashed red: events";
+  note.textContent = "dot: camera; arrow: view axis; small ring: its target; grey circles: Gaussians (1 σ); dashed red: events; " +
+    "black squares: tags the cameras found (teal circle: position uncertainty, dotted teal: the tag's density, 1 σ)";
   ul.append(note);
 }
 
@@ -175,7 +211,13 @@ function handleMessage(msg) {
       maybeRefreshCoverage();
       break;
     case "config":
-      view.setConfig(msg.config);
+      applyConfig(msg.config);
+      break;
+    case "tags":
+      if (Array.isArray(msg.tags)) applyTags(msg.tags);
+      break;
+    case "scan":
+      if (msg.scan) applyScan(msg.scan);
       break;
     default:
       break;
@@ -238,10 +280,16 @@ $("btn-step").addEventListener("click", () => control("step"));
 
 // ---- token and start-up ---------------------------------------------------------------------
 
+function applyConfig(config) {
+  view.setConfig(config);
+  scan.setConfig(config);
+  snapshots.setConfig(config);
+}
+
 async function loadConfigAndDensity() {
   try {
     const [config, d] = await Promise.all([getJson("/config"), getJson("/density")]);
-    view.setConfig(config);
+    applyConfig(config);
     density.set(d);
   } catch (e) {
     showError(e, "loading");
@@ -257,7 +305,7 @@ async function load() {
   try {
     const [config, d, s] = await Promise.all([getJson("/config"), getJson("/density"), getJson("/state")]);
     clearMessage();
-    view.setConfig(config);
+    applyConfig(config);
     density.set(d);
     applyFetchedState(s);
   } catch (e) {

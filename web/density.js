@@ -1,10 +1,17 @@
-// The density editor: the Gaussians and live events, deleting Gaussians, adding a Gaussian and
-// posting an event (a click on the top view fills in the position).
+// The density editor: the Gaussians (with the found tags' components, read-only) and live
+// events, deleting Gaussians, adding a Gaussian and posting an event (a click on the top view
+// fills in the position).
 
 import { ApiError, getJson, sendJson, showError, showMessage } from "./api.js";
 
+// Metres to the centimetre; a z of -0.001 is shown as 0.00, not -0.00.
+export function metres(x) {
+  const s = Number(x).toFixed(2);
+  return /^-0\.0+$/.test(s) ? s.slice(1) : s;
+}
+
 function vec(v) {
-  return v ? "(" + v.map((x) => Number(x).toFixed(2)).join(", ") + ")" : "–";
+  return v ? "(" + v.map(metres).join(", ") + ")" : "–";
 }
 
 function cell(text, cls) {
@@ -108,7 +115,24 @@ export class DensityPanel {
       tr.append(td);
       this.gaussians.append(tr);
     }
-    if (!(d.gaussians || []).length) emptyRow(this.gaussians, 5, "none");
+    // A tag's component follows the tag and goes with it: the API has no way to delete it, so
+    // the row says where it comes from instead of offering a button.
+    for (const t of d.tags || []) {
+      const tr = document.createElement("tr");
+      tr.dataset.id = t.id;
+      tr.dataset.source = t.source || "tag";
+      tr.className = "from-tag";
+      tr.append(cell(t.id), cell(vec(t.mean)), cell(Number(t.sigma).toFixed(2)), cell(String(t.weight)));
+      const td = document.createElement("td");
+      const badge = document.createElement("span");
+      badge.className = "source-tag";
+      badge.textContent = "found by the cameras";
+      badge.title = "This tag's component follows the tag: it moves when the tag is seen elsewhere and goes when it is forgotten";
+      td.append(badge);
+      tr.append(td);
+      this.gaussians.append(tr);
+    }
+    if (!(d.gaussians || []).length && !(d.tags || []).length) emptyRow(this.gaussians, 5, "none");
     this.events.replaceChildren();
     for (const e of d.events || []) {
       const tr = document.createElement("tr");

@@ -1,5 +1,5 @@
-// Drawing: the top view of the environment (density, cameras, fields of view) and the chart of
-// H over the iterations, both on <canvas>, redrawn at most once per animation frame.
+// Drawing: the top view of the environment (density, tags, cameras, fields of view) and the
+// chart of H over the iterations, both on <canvas>, redrawn at most once per animation frame.
 
 // The same colours, in the same order, as the coverage picture (render/), so both agree.
 const PALETTE = ["#dc2828", "#1e64c8", "#28a028", "#ff8c00", "#a03caa", "#00a0a0", "#8c5028", "#e628c8"];
@@ -7,6 +7,11 @@ const PALETTE = ["#dc2828", "#1e64c8", "#28a028", "#ff8c00", "#a03caa", "#00a0a0
 export function cameraColour(index) {
   return PALETTE[index % PALETTE.length];
 }
+
+// Found tags: AprilTag-black squares, their density teal (neither grey nor red, the editor's).
+const TAG_INK = "#111827";
+const TAG_DENSITY = "rgba(15,118,110,0.9)";
+const TAG_MIN_PX = 10;  // a tag smaller than this on screen is drawn this size
 
 // Fits a canvas's backing store to its CSS width (times the device pixel ratio) at the given
 // height/width ratio; returns the CSS size drawn in.
@@ -77,6 +82,7 @@ export class TopView {
     this.model = {};
     this.state = null;
     this.density = null;
+    this.tags = [];
     this.coverage = null;  // ImageBitmap of /coverage?format=png, or null
     this.marker = null;
     this.field = null;     // offscreen canvas with the shaded density
@@ -105,6 +111,11 @@ export class TopView {
   setDensity(density) {
     this.density = density;
     this.field = null;
+    this.redraw();
+  }
+  // GET /tags's list (or the state's, or a stream "tags" message's).
+  setTags(tags) {
+    this.tags = Array.isArray(tags) ? tags : [];
     this.redraw();
   }
   // `bitmap` is /coverage?format=png at `width` pixels across the environment: the picture
@@ -156,7 +167,8 @@ export class TopView {
     off.height = ch;
     if (!d) return off;
     const comps = [...(d.gaussians || []).map((g) => [g.mean, g.sigma, g.weight]),
-                   ...(d.events || []).map((e) => [e.position, e.sigma, e.weight])];
+                   ...(d.events || []).map((e) => [e.position, e.sigma, e.weight]),
+                   ...(d.tags || []).map((t) => [t.mean, t.sigma, t.weight])];
     const [x0, y0] = this.env.min;
     const [x1, y1] = this.env.max;
     const values = new Float64Array(cw * ch);
@@ -234,6 +246,8 @@ export class TopView {
     ctx.clip();
     this.drawComponents(ctx, X, Y, scale);
     this.drawCameras(ctx, X, Y, Math.hypot(spanX, spanY, this.env.max[2] - this.env.min[2]) * 2);
+    // Above the cameras' footprints and arrows, which would hide a tag that a camera looks at.
+    this.drawTags(ctx, X, Y, scale);
     if (this.marker) {
       const [mx, my] = this.marker;
       ctx.strokeStyle = "#111827";
@@ -303,6 +317,58 @@ export class TopView {
     };
     for (const g of d.gaussians || []) ring(g, "rgba(55,65,81,0.8)", []);
     for (const e of d.events || []) ring(e, "rgba(185,28,28,0.9)", [5, 4]);
+    // A tag's component: its ring only; the tag's own marker carries the name.
+    ctx.strokeStyle = TAG_DENSITY;
+    ctx.setLineDash([2, 3]);
+    for (const t of d.tags || []) {
+      ctx.beginPath();
+      ctx.arc(X(t.mean[0]), Y(t.mean[1]), t.sigma * scale, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+  }
+
+  // Each found tag: a square of its edge (at least TAG_MIN_PX), its 1-sigma position uncertainty
+  // as a circle to scale, and "<family>:<id>". Where each went is left in data-tags (CSS pixels)
+  // for tests and tools.
+  drawTags(ctx, X, Y, scale) {
+    const drawn = [];
+    for (const t of this.tags) {
+      if (!Array.isArray(t.position)) continue;
+      const x = X(t.position[0]);
+      const y = Y(t.position[1]);
+      const edge = Math.max(TAG_MIN_PX, (Number(t.size_m) || 0) * scale);
+      const r = (Number(t.uncertainty_m) || 0) * scale;
+      const h = edge / 2;
+      ctx.fillStyle = TAG_INK;
+      ctx.fillRect(x - h, y - h, edge, edge);
+      // The white quiet zone inside the border, as on the printed tag.
+      ctx.strokeStyle = "#ffffff";
+      ctx.lineWidth = 1;
+      ctx.strokeRect(x - h / 2, y - h / 2, h, h);
+      ctx.strokeStyle = "#ffffff";
+      ctx.lineWidth = 1.5;
+      ctx.strokeRect(x - h - 0.75, y - h - 0.75, edge + 1.5, edge + 1.5);
+      if (r >= 0.5) {
+        ctx.strokeStyle = TAG_DENSITY;
+        ctx.lineWidth = 1.5;
+        ctx.beginPath();
+        ctx.arc(x, y, r, 0, 2 * Math.PI);
+        ctx.stroke();
+      }
+      const label = t.family + ":" + t.id;
+      ctx.font = "bold 11px system-ui, sans-serif";
+      ctx.textAlign = "center";
+      ctx.textBaseline = "top";
+      const ly = y + Math.max(h, r) + 3;
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = "#ffffff";
+      ctx.strokeText(label, x, ly);
+      ctx.fillStyle = TAG_INK;
+      ctx.fillText(label, x, ly);
+      drawn.push({ id: label, x, y, edge, r });
+    }
+    this.canvas.dataset.tags = JSON.stringify(drawn);
   }
 
   drawCameras(ctx, X, Y, farLimit) {
