@@ -3,14 +3,23 @@ find_program(PTZCOV_NODE node)
 find_program(PTZCOV_NPM npm)
 find_program(PTZCOV_CHROMIUM NAMES chromium chromium-browser)
 if(PTZCOV_NODE AND PTZCOV_NPM AND PTZCOV_CHROMIUM)
-  add_test(NAME web.dashboard
-           COMMAND ${CMAKE_COMMAND} -E env PTZCOV_BIN=$<TARGET_FILE:ptzcov>
-                   PTZCOVD_BIN=$<TARGET_FILE:ptzcovd>
-                   PTZCOV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   PTZCOV_CHROMIUM=${PTZCOV_CHROMIUM}
-                   PTZCOV_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output
-                   ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
-  set_tests_properties(web.dashboard PROPERTIES TIMEOUT 120 LABELS integration)
+  # web.dashboard: the loop, the controls and the density editor (config without tags);
+  # web.dashboard_tags: the found tags, the scan and the snapshots (camsim's tags section).
+  # The tags test waits for a full scan (about 20 s in a release build, longer under sanitizers).
+  foreach(entry "dashboard:dashboard.test.mjs:120" "dashboard_tags:tags.test.mjs:180")
+    string(REPLACE ":" ";" entry "${entry}")
+    list(GET entry 0 name)
+    list(GET entry 1 file)
+    list(GET entry 2 timeout)
+    add_test(NAME web.${name}
+             COMMAND ${CMAKE_COMMAND} -E env PTZCOV_BIN=$<TARGET_FILE:ptzcov>
+                     PTZCOVD_BIN=$<TARGET_FILE:ptzcovd>
+                     PTZCOV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     PTZCOV_CHROMIUM=${PTZCOV_CHROMIUM}
+                     PTZCOV_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output
+                     ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${file})
+    set_tests_properties(web.${name} PROPERTIES TIMEOUT ${timeout} LABELS integration)
+  endforeach()
 else()
   message(STATUS "web: node/npm or chromium missing, dashboard test skipped")
 endif()

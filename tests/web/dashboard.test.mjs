@@ -73,9 +73,11 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     const page = await context.newPage();
     const consoleErrors = [];
     let daemonDown = false;  // while it restarts, the browser may log the refused connections
+    let expectedStatus = 0;  // a refusal the test asks for, which the browser logs
     page.on("console", (m) => {
       if (m.type() !== "error") return;
       if (daemonDown && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(m.text())) return;
+      if (expectedStatus && m.text().includes("status of " + expectedStatus + " ")) return;
       consoleErrors.push(m.text());
     });
     page.on("pageerror", (e) => consoleErrors.push("uncaught: " + e.message));
@@ -236,6 +238,23 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
     await page.waitForSelector(`#gaussian-table tr[data-id="${added.id}"]`, { state: "detached", timeout: 10000 });
     await sleep(300);
     await page.screenshot({ path: path.join(OUTPUT, "dashboard-density.png"), fullPage: true });
+
+    // No tags section: the tags panel and the snapshots say so, and Scan's 409 is explained.
+    assert.match(await page.textContent("#scan-note"), /no tags configured/i);
+    assert.equal(await page.isVisible("#scan-note"), true);
+    assert.equal(await page.isVisible("#snapshots-note"), true);
+    assert.equal(await page.isVisible("#snapshots"), false);
+    const refused = page.waitForResponse((r) => r.url().endsWith("/api/v1/scan") && r.request().method() === "POST",
+                                         { timeout: 10000 });
+    expectedStatus = 409;
+    await page.click("#btn-scan");
+    assert.equal((await refused).status(), 409);
+    await until("the banner to explain the 409", async () =>
+      /no tags configured/.test(await page.textContent("#banner-text")) && await page.isVisible("#banner"));
+    await sleep(200);
+    expectedStatus = 0;
+    assert.equal((await api("GET", "/scan")).state, "idle");
+    assert.equal(await page.getAttribute("#scan-state", "data-state"), "idle");
 
     // A phone-sized window still shows the whole dashboard in one column.
     await page.setViewportSize({ width: 420, height: 900 });
