@@ -111,6 +111,19 @@ std::string ServerStats::exposition(const daemon::ServiceMetrics& s,
           "/coverage requests refused (503) for a full render queue.",
           static_cast<double>(renders.refused));
 
+  gauge("ptzcov_tags_found", "AprilTags the cameras found and keep.", s.tags_found);
+  counter("ptzcov_scans_total", "Tag scans finished or cancelled.", static_cast<double>(s.scans));
+  counter("ptzcov_tag_looks_total", "Snapshots processed by the tag detection workers.",
+          static_cast<double>(s.tag_looks));
+  counter("ptzcov_tag_looks_dropped_total",
+          "Snapshots dropped for a full detection queue (the workers fall behind).",
+          static_cast<double>(s.tag_looks_dropped));
+  counter("ptzcov_tag_looks_unusable_total", "Snapshots that did not decode as an image.",
+          static_cast<double>(s.tag_looks_unusable));
+  counter("ptzcov_tag_detect_seconds_total",
+          "Time the detection workers spent decoding, detecting and localising (off the loop).",
+          s.tag_detect_seconds_total);
+
   gauge("ptzcov_http_connections", "Open HTTP and WebSocket connections.", connections.load());
   counter("ptzcov_http_connections_refused_total", "Connections refused at max_connections.",
           static_cast<double>(connections_refused.load()));

@@ -399,6 +399,15 @@ ServiceMetrics Service::metrics() const {
   m.png_renders = impl_->png_renders.load();
   m.raster_builds = impl_->raster_builds.load();
   m.render_cache_hits = impl_->render_cache_hits.load();
+  if (const auto finder = impl_->tags.finder()) {
+    const FinderCounts c = finder->counts();
+    m.tags_found = static_cast<int>(finder->tags().size());
+    m.tag_looks = c.looks;
+    m.tag_looks_dropped = c.dropped;
+    m.tag_looks_unusable = c.unusable;
+    m.tag_detect_seconds_total = c.detect_seconds;
+  }
+  m.scans = impl_->tags.scans();
   return m;
 }
 

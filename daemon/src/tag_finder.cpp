@@ -3,6 +3,7 @@
 #include "ptzcov/daemon/tag_finder.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "ptzcov/vision/localise.hpp"
 
@@ -40,6 +41,7 @@ bool TagFinder::submit(Look look) {
     std::lock_guard lock(mutex_);
     if (queue_.size() >= kMaxWaiting) {
       ++dropped_;
+      ++counts_.dropped;
       return false;
     }
     queue_.push_back(std::move(look));
@@ -71,6 +73,7 @@ void TagFinder::work() {
 }
 
 void TagFinder::process(vision::Detector& detector, Look look) {
+  const auto started = std::chrono::steady_clock::now();
   LookOutcome outcome;
   outcome.time_ms = look.time_ms;
   const vision::DecodedImage image = vision::decode_gray(look.jpeg);
@@ -91,7 +94,12 @@ void TagFinder::process(vision::Detector& detector, Look look) {
     }
   }
   outcome.jpeg = std::make_shared<const std::vector<std::uint8_t>>(std::move(look.jpeg));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::lock_guard lock(mutex_);
+  ++counts_.looks;
+  counts_.detect_seconds += seconds;
+  if (!image.ok()) ++counts_.unusable;
   if (image.ok()) {
     const vision::View view{look.calibration, look.pose, outcome.width, outcome.height};
     if (book_.observe(look.camera, look.time_ms, view, sightings)) ++revision_;
@@ -140,6 +148,11 @@ void TagFinder::clear() {
   std::lock_guard lock(mutex_);
   book_.clear();
   ++revision_;
+}
+
+FinderCounts TagFinder::counts() const {
+  std::lock_guard lock(mutex_);
+  return counts_;
 }
 
 }  // namespace ptzcov::daemon

@@ -73,6 +73,7 @@ void TagWork::end_scan(const LookReport& report, std::int64_t now_ms) {
   if (state_ == ScanState::kScanning)
     state_ = cancel_.load() ? ScanState::kCancelled : ScanState::kDone;
   finished_ms_ = now_ms;
+  ++scans_;
   tags_found_ = static_cast<int>(found);
   scan_problems_ = report.problems;
   note_snapshot_problems(report);
@@ -144,6 +145,11 @@ json TagWork::scan_document() const {
       {"problems", std::move(problems)}};
 }
 
+std::int64_t TagWork::scans() const {
+  std::lock_guard lock(mutex_);
+  return scans_;
+}
+
 json TagWork::tags_list() const {
   json list = json::array();
   const auto f = finder();
@@ -184,7 +190,7 @@ std::map<std::string, std::string> TagWork::camera_problems() const {
   const auto f = finder();
   if (f) {
     for (const auto& [camera, outcome] : f->outcomes())
-      if (!outcome.error.empty()) out[camera] = "snapshot: " + outcome.error;
+      if (!outcome.error.empty()) out[camera] = outcome.error;
   }
   std::lock_guard lock(mutex_);
   for (const auto& [camera, reason] : look_problems_) out[camera] = reason;

@@ -61,6 +61,7 @@ class TagWork {
   // {"state", "views_planned", "views_done", "tags_found", "requested_ms", "started_ms",
   //  "finished_ms", "problems": [{"camera", "reason"}]}
   nlohmann::json scan_document() const;
+  std::int64_t scans() const;        // finished or cancelled since start
   nlohmann::json tags_list() const;  // [{"family", "id", "position", "uncertainty_m", ...}]
   // GET /density's "tags": [{"id": "<family>:<id>", "source": "tag", "mean", "sigma",
   // "weight"}].
@@ -80,6 +81,7 @@ class TagWork {
   ScanState state_ = ScanState::kIdle;
   std::int64_t requested_ms_ = 0, started_ms_ = 0, finished_ms_ = 0;
   int tags_found_ = 0;
+  std::int64_t scans_ = 0;
   std::vector<LookProblem> scan_problems_;
   std::map<std::string, std::string> look_problems_;
 

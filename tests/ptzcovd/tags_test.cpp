@@ -121,6 +121,8 @@ TEST(PtzcovdTags, ScansFindsBothTagsAndComesToRestWhereTheSimulatorPredicts) {
   EXPECT_GT(scan["views_planned"].get<int>(), 20);
   EXPECT_EQ(scan["views_done"], scan["views_planned"]);
   EXPECT_EQ(scan["tags_found"], 2);
+  std::printf("scan: %d views in %.1f s\n", scan["views_done"].get<int>(),
+              (scan["finished_ms"].get<double>() - scan["started_ms"].get<double>()) / 1e3);
   EXPECT_TRUE(scan["problems"].empty()) << scan["problems"].dump();
 
   // Both tags within 10 cm, each in at least one camera's field of view at rest.

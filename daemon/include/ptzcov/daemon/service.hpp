@@ -38,6 +38,13 @@ struct ServiceMetrics {
   std::int64_t png_renders = 0;        // PNGs drawn (not those answered from the cache)
   std::int64_t raster_builds = 0;      // JSON rasters computed
   std::int64_t render_cache_hits = 0;  // PNGs answered from the cache
+  // Tags (zero without a "tags" section; the finder's counts restart when the section changes).
+  int tags_found = 0;
+  std::int64_t scans = 0;                 // scans finished or cancelled
+  std::int64_t tag_looks = 0;             // snapshots processed by the detection workers
+  std::int64_t tag_looks_dropped = 0;     // refused by a full detection queue
+  std::int64_t tag_looks_unusable = 0;    // snapshots that did not decode
+  double tag_detect_seconds_total = 0.0;  // on the detection workers, off the loop's thread
 };
 
 class Service {

@@ -41,6 +41,14 @@ struct LookOutcome {
   std::shared_ptr<const std::vector<std::uint8_t>> jpeg;
 };
 
+// What the finder has done since it was made, for /metrics.
+struct FinderCounts {
+  std::int64_t looks = 0;       // processed
+  std::int64_t dropped = 0;     // refused by a full queue
+  std::int64_t unusable = 0;    // snapshots that did not decode
+  double detect_seconds = 0.0;  // decoding, detection and localisation, summed over the workers
+};
+
 class TagFinder {
  public:
   static constexpr std::size_t kMaxWaiting = 32;
@@ -64,6 +72,7 @@ class TagFinder {
   std::vector<coverage::Gaussian> components(int dimensions) const;
   std::map<std::string, LookOutcome> outcomes() const;  // by camera
   std::int64_t dropped() const;
+  FinderCounts counts() const;
   void forget(std::int64_t now_ms);  // the book's expiry; bumps revision() when a tag goes
   void clear();
 
@@ -78,6 +87,7 @@ class TagFinder {
   int busy_ = 0;  // looks in a worker's hand
   bool stopping_ = false;
   std::int64_t dropped_ = 0;
+  FinderCounts counts_;
   vision::TagBook book_;
   std::uint64_t revision_ = 0;
   std::map<std::string, LookOutcome> outcomes_;
