@@ -1,10 +1,13 @@
 // Benchmarks (Google Benchmark): a camera snapshot through decoding and AprilTag detection, at
 // the demo room's 640x360 and at 1920x1080, decimation 1 and 2, one and two detector threads.
 // The snapshot is camsim's render of the demo room from cam2's start pose (both tags in view),
-// JPEG-encoded as camsim serves it.
+// JPEG-encoded as camsim serves it. BM_Decode is the decoding alone, grayscale (detection) and
+// colour (annotated snapshots).
 #include <benchmark/benchmark.h>
 
 #include <map>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "ptzcov/camsim/render.hpp"
 #include "ptzcov/camsim/scene.hpp"
@@ -55,6 +58,28 @@ void Args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Snapshot)->Apply(Args)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Arguments: width, height, colour (1: cv::IMREAD_COLOR, 0: grayscale).
+void BM_Decode(benchmark::State& state) {
+  const auto& jpeg = snapshot(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const int flags = state.range(2) != 0 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE;
+  ptzcov::vision::ImageInfo info;
+  std::string error;
+  for (auto _ : state) {
+    const cv::Mat image = ptzcov::vision::decode_checked(jpeg, {}, flags, info, error);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.counters["bytes"] = static_cast<double>(jpeg.size());
+  state.SetLabel(flags == cv::IMREAD_COLOR ? "colour" : "gray");
+}
+
+BENCHMARK(BM_Decode)
+    ->Args({640, 360, 0})
+    ->Args({640, 360, 1})
+    ->Args({1920, 1080, 0})
+    ->Args({1920, 1080, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 }  // namespace
 
