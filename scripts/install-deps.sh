@@ -12,6 +12,7 @@ packages=(
   libxml2-dev
   libssl-dev
   libpng-dev
+  libjpeg62-turbo-dev
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   clang libclang-rt-14-dev

@@ -1,7 +1,10 @@
-// Header sniffing by hand (a few bytes, no allocation) so that limits hold before OpenCV decodes.
+// Header sniffing by hand (a few bytes, no allocation) so that limits hold before any decoder
+// runs; JPEGs then go to libjpeg directly (strict_jpeg.cpp), PNGs to OpenCV.
 #include "ptzcov/vision/image.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+
+#include "strict_jpeg.hpp"
 
 namespace ptzcov::vision {
 
@@ -125,6 +128,20 @@ cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const DecodeLimits& 
   if (!complete) {
     error = std::string("truncated ") + in.format + ": no end-of-image marker";
     return {};
+  }
+  if (in.format[0] == 'j') {
+    // OpenCV's JPEG reader lets corrupt scan data through as a warning and applies EXIF
+    // orientation; only these two flags (and IMREAD_IGNORE_ORIENTATION, which is what we do
+    // anyway) have a meaning here.
+    const int colour = flags & ~cv::IMREAD_IGNORE_ORIENTATION;
+    if (colour != cv::IMREAD_GRAYSCALE && colour != cv::IMREAD_COLOR) {
+      error = "unsupported decode flags for a JPEG: " + std::to_string(flags) +
+              " (cv::IMREAD_GRAYSCALE or cv::IMREAD_COLOR)";
+      return {};
+    }
+    cv::Mat image(in.height, in.width, colour == cv::IMREAD_COLOR ? CV_8UC3 : CV_8UC1);
+    if (!detail::decode_jpeg_strict(bytes, image, error)) return {};
+    return image;
   }
   // imdecode copies nothing it does not need; the Mat header only wraps the caller's bytes.
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,

@@ -1,5 +1,5 @@
 // Snapshot decoding: camera bytes to an 8-bit grayscale (or colour) image, refusing what is not a
-// JPEG or PNG of sane size before any pixel is decoded.
+// JPEG or PNG of sane size before any pixel is decoded, and a JPEG whose data is corrupt.
 #pragma once
 
 #include <cstddef>
@@ -38,8 +38,13 @@ bool read_image_info(std::span<const std::uint8_t> bytes, ImageInfo& info, std::
 
 DecodedImage decode_gray(std::span<const std::uint8_t> bytes, const DecodeLimits& limits = {});
 
-// decode_gray's checks, then cv::imdecode with `flags` (cv::IMREAD_GRAYSCALE, or cv::IMREAD_COLOR
+// decode_gray's checks, then the decode with `flags` (cv::IMREAD_GRAYSCALE, or cv::IMREAD_COLOR
 // for 8-bit BGR). Empty on error, with `error` naming the problem; `info` is the header's.
+// JPEGs are decoded by libjpeg directly, so that corrupt scan data is an error ("corrupt jpeg:
+// Corrupt JPEG data: bad Huffman code") where OpenCV returns noise; the pixels of a good one
+// are cv::imdecode's, without its EXIF rotation. They take only those two flags (with
+// cv::IMREAD_IGNORE_ORIENTATION or not), and CMYK ones are refused; PNGs go to cv::imdecode
+// with any flags.
 cv::Mat decode_checked(std::span<const std::uint8_t> bytes, const DecodeLimits& limits, int flags,
                        ImageInfo& info, std::string& error);
 
