@@ -2,7 +2,7 @@
 // the demo room's 640x360 and at 1920x1080, decimation 1 and 2, one and two detector threads.
 // The snapshot is camsim's render of the demo room from cam2's start pose (both tags in view),
 // JPEG-encoded as camsim serves it. BM_Decode is the decoding alone, grayscale (detection) and
-// colour (annotated snapshots).
+// colour (annotated snapshots), beside BM_DecodeImdecode, OpenCV's decoder on the same bytes.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -73,13 +73,28 @@ void BM_Decode(benchmark::State& state) {
   state.SetLabel(flags == cv::IMREAD_COLOR ? "colour" : "gray");
 }
 
-BENCHMARK(BM_Decode)
-    ->Args({640, 360, 0})
-    ->Args({640, 360, 1})
-    ->Args({1920, 1080, 0})
-    ->Args({1920, 1080, 1})
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+// The same bytes through cv::imdecode alone: OpenCV's reader on the same libjpeg-turbo, which
+// decode_checked used for JPEGs before it went to libjpeg directly (strict about corrupt data).
+void BM_DecodeImdecode(benchmark::State& state) {
+  const auto& jpeg = snapshot(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const int flags = state.range(2) != 0 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE;
+  const cv::Mat raw(1, static_cast<int>(jpeg.size()), CV_8UC1,
+                    const_cast<std::uint8_t*>(jpeg.data()));
+  for (auto _ : state) {
+    const cv::Mat image = cv::imdecode(raw, flags);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.SetLabel(flags == cv::IMREAD_COLOR ? "colour" : "gray");
+}
+
+void DecodeArgs(benchmark::internal::Benchmark* b) {
+  for (auto [w, h] : {std::pair{640, 360}, std::pair{1920, 1080}}) {
+    for (int colour : {0, 1}) b->Args({w, h, colour});
+  }
+}
+
+BENCHMARK(BM_Decode)->Apply(DecodeArgs)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_DecodeImdecode)->Apply(DecodeArgs)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 
