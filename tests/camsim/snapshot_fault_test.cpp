@@ -187,13 +187,14 @@ TEST_F(CamsimSnapshotFault, CorruptKeepsLengthAndMarkersAndScramblesTheScanTheSa
   }
   EXPECT_GT(static_cast<double>(scrambled), 0.98 * static_cast<double>(free_bytes));
   EXPECT_EQ(snapshot().body, bad.body);  // seeded: the same garbage on every request
-  // The header is sound, so only the decoder can tell: what it makes of it is not the view.
+  // The header is sound, so only the decoder can tell: vision's strict JPEG decoder does (where
+  // cv::imdecode makes a picture of noise out of it).
   const auto g = ptzcov::vision::decode_gray(bytes_of(good.body));
   const auto d = ptzcov::vision::decode_gray(bytes_of(bad.body));
   ASSERT_TRUE(g.ok()) << g.error;
-  if (d.ok()) {
-    EXPECT_GT(cv::norm(g.gray, d.gray, cv::NORM_L1) / static_cast<double>(g.gray.total()), 10.0);
-  }
+  EXPECT_FALSE(d.ok());
+  EXPECT_EQ(d.error, "corrupt jpeg: Corrupt JPEG data: bad Huffman code");
+  EXPECT_TRUE(d.gray.empty());
 }
 
 TEST_F(CamsimSnapshotFault, HtmlIsALoginPageLabelledTextHtml) {
