@@ -336,6 +336,7 @@ TEST(PtzcovdTags, BadSnapshotsAreACameraErrorInTheStateAndNothingStalls) {
   // What each fault must be reported as (drivers/onvif for what is no JPEG, vision for the rest).
   const std::vector<std::pair<std::string, std::string>> faults = {
       {"truncated", "end-of-image"},
+      {"corrupt", "Corrupt JPEG data"},
       {"html", "text/html"},
       {"wrong_type", "text/plain"},
       {"huge", "not a JPEG"},
