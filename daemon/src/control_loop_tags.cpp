@@ -10,6 +10,8 @@
 namespace ptzcov::daemon {
 namespace {
 
+constexpr int kFirstSnapshotAttempts = 3;
+
 // Problems are collected per camera and joined in camera order, whatever order threads finish.
 class Problems {
  public:
@@ -93,8 +95,14 @@ LookReport ControlLoop::scan(TagFinder& finder, const TagsConfig& tags, ScanProg
         problems.add(i, id, "detection queue full: snapshot dropped");
       }
     };
-    // The first snapshot, where the camera is, tells the image size the plan needs.
-    drivers::RestSnapshot first = link.snapshot_at_rest(config_.loop);
+    // The first snapshot, where the camera is, tells the image size the plan needs; one that
+    // fails (a slow render, a camera still turning) is retried before the camera is given up.
+    drivers::RestSnapshot first;
+    for (int attempt = 0; attempt < kFirstSnapshotAttempts && !cancel.load(); ++attempt) {
+      first = link.snapshot_at_rest(config_.loop);
+      if (first.status.ok() && first.at_rest) break;
+    }
+    if (cancel.load()) return;  // nothing moved yet
     vision::ImageInfo info;
     std::string error;
     if (first.status.ok() && !vision::read_image_info(first.jpeg, info, error)) {

@@ -69,6 +69,9 @@ fs::path write_tag_daemon_files(const test::CamsimProcess& sim, const fs::path& 
   const fs::path path = dir / "config.json";
   json doc = json::parse(sim.print_config(/*find_tags=*/true));
   doc["loop"] = json::parse(std::ifstream(path))["loop"];
+  // A snapshot is rendered by camsim: under the sanitizers that takes seconds, not the 1 s the
+  // other tests give a camera call.
+  doc["loop"]["io_timeout_s"] = 5.0;
   doc["tags"]["recheck_period_s"] = 1.0;
   doc["tags"]["forget_after_s"] = 3.0;
   std::ofstream(path) << doc.dump(2);
@@ -335,11 +338,8 @@ TEST(PtzcovdTags, BadSnapshotsAreACameraErrorInTheStateAndNothingStalls) {
       60s));
   // What each fault must be reported as (drivers/onvif for what is no JPEG, vision for the rest).
   const std::vector<std::pair<std::string, std::string>> faults = {
-      {"truncated", "end-of-image"},
-      {"corrupt", "Corrupt JPEG data"},
-      {"html", "text/html"},
-      {"wrong_type", "text/plain"},
-      {"huge", "not a JPEG"},
+      {"truncated", "end-of-image"}, {"corrupt", "Corrupt JPEG data"}, {"html", "text/html"},
+      {"wrong_type", "text/plain"},  {"huge", "not a JPEG"},
   };
   for (const auto& [mode, says] : faults) {
     SCOPED_TRACE(mode);
