@@ -179,7 +179,7 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
         }
       }
       if (density) loop->set_density(with_tags(std::move(*density)));
-      if (look_due && !density && at_rest) {
+      if (look_due && !density) {
         // Nothing changed: the cameras stay at rest and the iteration below is not needed.
         continue;
       }

@@ -40,7 +40,6 @@ bool TagFinder::submit(Look look) {
   {
     std::lock_guard lock(mutex_);
     if (queue_.size() >= kMaxWaiting) {
-      ++dropped_;
       ++counts_.dropped;
       return false;
     }
@@ -136,7 +135,7 @@ std::map<std::string, LookOutcome> TagFinder::outcomes() const {
 
 std::int64_t TagFinder::dropped() const {
   std::lock_guard lock(mutex_);
-  return dropped_;
+  return counts_.dropped;
 }
 
 void TagFinder::forget(std::int64_t now_ms) {

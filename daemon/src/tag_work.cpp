@@ -100,10 +100,6 @@ std::shared_ptr<TagFinder> TagWork::finder() const {
   return finder_;
 }
 
-bool TagWork::enabled() const {
-  return finder() != nullptr;
-}
-
 json TagWork::request_scan() {
   {
     std::lock_guard lock(mutex_);

@@ -52,7 +52,6 @@ class TagWork {
 
   // ---- any thread ----
   std::shared_ptr<TagFinder> finder() const;  // null while no section is configured
-  bool enabled() const;
   // POST /scan: pending (or still scanning); throws ServiceError kConflict without a section.
   nlohmann::json request_scan();
   // DELETE /scan: a pending request is dropped, a running scan is told to stop (its cameras

@@ -2,13 +2,17 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/test/camsim_process.hpp"
@@ -19,6 +23,15 @@ namespace ptzcov::test {
 inline const std::string kAdminToken = "admin-token-for-tests-0001";
 inline const std::string kOperatorToken = "operator-token-for-tests-01";
 inline const std::string kViewerToken = "viewer-token-for-tests-0001";
+
+// A JSON [x, y, z] as a vector, and the angle between two vectors in degrees: what the tests
+// compare states and the simulator's output with.
+inline Eigen::Vector3d vec(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+inline double degrees_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+}
 
 // Writes a ptzcovd config for `sim` (loop timings shortened for tests) and a token file into
 // `dir`; returns the config's path.

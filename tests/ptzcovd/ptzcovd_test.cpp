@@ -16,20 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::degrees_between;
+using test::vec;
 using namespace std::chrono_literals;
 
 const std::string kScene = test::demo_scene_path();
 
 fs::path fresh_dir(const std::string& name) {
   return test::fresh_scratch_dir("ptzcovd", name);
-}
-
-Eigen::Vector3d vec(const json& j) {
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
-}
-
-double degrees_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
 }
 
 // H rises to rest, and the rest configuration is the one the offline law predicts from the

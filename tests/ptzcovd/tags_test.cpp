@@ -23,17 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::degrees_between;
+using test::vec;
 using namespace std::chrono_literals;
 
 const std::string kScene = test::demo_scene_path();
-
-Eigen::Vector3d vec(const json& j) {
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
-}
-
-double degrees_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
-}
 
 // Whether `x` lies in the camera's cone of view (the model's field of view) in a state document.
 bool in_view(const json& camera, const Eigen::Vector3d& x) {

@@ -86,7 +86,6 @@ class TagFinder {
   std::deque<Look> queue_;
   int busy_ = 0;  // looks in a worker's hand
   bool stopping_ = false;
-  std::int64_t dropped_ = 0;
   FinderCounts counts_;
   vision::TagBook book_;
   std::uint64_t revision_ = 0;
