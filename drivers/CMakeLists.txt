@@ -3,5 +3,6 @@
 add_subdirectory(camera)
 add_subdirectory(fake)
 add_subdirectory(soap)
+add_subdirectory(http)
 add_subdirectory(onvif)
 add_subdirectory(camsim)

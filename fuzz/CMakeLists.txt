@@ -30,9 +30,10 @@ add_library(fuzz_parsers STATIC
   ${_root}/drivers/soap/src/xml.cpp ${_root}/drivers/soap/src/xml_writer.cpp
   ${_root}/drivers/soap/src/crypto.cpp ${_root}/drivers/soap/src/wsse.cpp
   ${_root}/drivers/soap/src/http_digest.cpp ${_root}/drivers/soap/src/envelope.cpp
-  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/onvif/src/url.cpp)
+  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/http/src/url.cpp)
 target_include_directories(fuzz_parsers PUBLIC ${_root}/drivers/soap/include
                                                ${_root}/drivers/onvif/include
+                                               ${_root}/drivers/http/include
                                                ${_root}/drivers/camera/include)
 target_compile_options(fuzz_parsers PUBLIC ${_san})
 target_link_libraries(fuzz_parsers PUBLIC ptzcov_flags LibXml2::LibXml2 OpenSSL::Crypto)

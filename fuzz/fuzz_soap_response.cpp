@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "ptzcov/http/url.hpp"
 #include "ptzcov/onvif/parsers.hpp"
-#include "ptzcov/onvif/url.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/wsse.hpp"
 
@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   onvif::ServiceAddresses addr;
   (void)onvif::parse_capabilities(r, addr, error);
   (void)onvif::parse_services(r, addr, error);
-  for (const auto* a : {&addr.device, &addr.media, &addr.ptz}) (void)onvif::parse_url(*a, error);
+  for (const auto* a : {&addr.device, &addr.media, &addr.ptz}) (void)http::parse_url(*a, error);
   drivers::DeviceInfo info;
   (void)onvif::parse_device_information(r, info, error);
   std::vector<onvif::Profile> profiles;

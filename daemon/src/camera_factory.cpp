@@ -11,15 +11,15 @@
 namespace ptzcov::daemon {
 namespace {
 
-LogLevel daemon_level(onvif::LogLevel level) {
+LogLevel daemon_level(http::LogLevel level) {
   switch (level) {
-    case onvif::LogLevel::kDebug:
+    case http::LogLevel::kDebug:
       return LogLevel::kDebug;
-    case onvif::LogLevel::kInfo:
+    case http::LogLevel::kInfo:
       return LogLevel::kInfo;
-    case onvif::LogLevel::kWarning:
+    case http::LogLevel::kWarning:
       return LogLevel::kWarning;
-    case onvif::LogLevel::kError:
+    case http::LogLevel::kError:
       return LogLevel::kError;
   }
   return LogLevel::kInfo;
@@ -39,10 +39,10 @@ std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config
   c.username = config.user;
   c.password = config.password;
   c.profile_token = config.profile;
-  c.digest = config.digest == "sha256" ? onvif::DigestRequirement::kSha256
-                                       : onvif::DigestRequirement::kAny;
+  c.digest =
+      config.digest == "sha256" ? http::DigestRequirement::kSha256 : http::DigestRequirement::kAny;
   // The sink is called on the thread calling the driver; daemon::log is safe from any thread.
-  c.log = [prefix = config.id + ": "](onvif::LogLevel level, std::string_view message) {
+  c.log = [prefix = config.id + ": "](http::LogLevel level, std::string_view message) {
     log(daemon_level(level), prefix + std::string(message));
   };
   return std::make_unique<onvif::OnvifCamera>(std::move(c));

@@ -17,6 +17,8 @@ add_library(ptzcov_camsim STATIC
   src/soap_fault.cpp
   src/onvif_responses.cpp
   src/device.cpp
+  src/device_vapix.cpp
+  src/device_isapi.cpp
   src/ptzcovd_config.cpp
   src/server.cpp)
 target_include_directories(ptzcov_camsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,7 +9,7 @@
 
 #include "log_capture.hpp"
 #include "ptzcov/daemon/camera_link.hpp"
-#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/http/http_client.hpp"
 #include "ptzcov/test/camsim_process.hpp"
 
 namespace ptzcov {
@@ -34,8 +34,8 @@ class CameraLinkCamsim : public ::testing::Test {
 
   // POST (or DELETE, for null) /camsim/fault on cam1's port.
   static void inject(const nlohmann::json& faults) {
-    onvif::HttpClient http;
-    onvif::HttpRequest r;
+    http::HttpClient http;
+    http::HttpRequest r;
     r.method = faults.is_null() ? "DELETE" : "POST";
     r.host = "127.0.0.1";
     r.port = static_cast<std::uint16_t>(sim_->port_base());

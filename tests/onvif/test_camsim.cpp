@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/drivers/settle.hpp"
-#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/http/http_client.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
 
 extern char** environ;

@@ -1,7 +1,7 @@
 // HttpClient over real loopback sockets: success, stalls, garbage, refusals, size limits.
 #include <gtest/gtest.h>
 
-#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/http/http_client.hpp"
 #include "test_server.hpp"
 
 using namespace ptzcov;

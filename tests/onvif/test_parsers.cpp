@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
+#include "ptzcov/http/url.hpp"
 #include "ptzcov/onvif/parsers.hpp"
-#include "ptzcov/onvif/url.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/wsse.hpp"
 

@@ -1,7 +1,7 @@
 // URL parsing and rebasing of advertised addresses.
 #include <gtest/gtest.h>
 
-#include "ptzcov/onvif/url.hpp"
+#include "ptzcov/http/url.hpp"
 
 using namespace ptzcov::onvif;
 

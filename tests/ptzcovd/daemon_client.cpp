@@ -16,7 +16,7 @@
 #include <regex>
 #include <thread>
 
-#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/http/http_client.hpp"
 
 namespace ptzcov::test {
 namespace fs = std::filesystem;
@@ -69,8 +69,8 @@ json Reply::json() const {
 
 Reply http(int port, const std::string& method, const std::string& target, const std::string& body,
            const std::string& token) {
-  onvif::HttpClient client;
-  onvif::HttpRequest r;
+  http::HttpClient client;
+  http::HttpRequest r;
   r.method = method;
   r.host = "127.0.0.1";
   r.port = static_cast<std::uint16_t>(port);

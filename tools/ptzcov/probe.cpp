@@ -46,7 +46,7 @@ int run_probe(Args args) {
     if (reader.positional().size() != 1) throw UsageError("expected one URL argument");
     cfg.device_url = reader.positional()[0];
     std::string error;
-    if (!onvif::parse_url(cfg.device_url, error)) throw UsageError("URL: " + error);
+    if (!http::parse_url(cfg.device_url, error)) throw UsageError("URL: " + error);
     cfg.username = reader.value("--user").value_or("");
     cfg.password = reader.value("--password").value_or("");
     if (cfg.username.empty() && reader.value("--password")) {
@@ -63,7 +63,7 @@ int run_probe(Args args) {
       timeout_s = *t;
     }
     if (reader.has("--verbose")) {
-      cfg.log = [](onvif::LogLevel, std::string_view m) {
+      cfg.log = [](http::LogLevel, std::string_view m) {
         std::fprintf(stderr, "ptzcov probe: %.*s\n", static_cast<int>(m.size()), m.data());
       };
     }

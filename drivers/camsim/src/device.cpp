@@ -100,6 +100,12 @@ Delivery SimDevice::handle(const HttpRequest& request) {
     d.response = plain(faults.http_status, "text/plain", "camsim: injected HTTP error\n");
     return d;
   }
+  if (cam_.protocol != Protocol::kOnvif) {
+    Delivery s =
+        cam_.protocol == Protocol::kVapix ? vapix(request, faults) : isapi(request, faults);
+    if (s.delay.count() == 0) s.delay = d.delay;
+    return s;
+  }
   if (path == r::kSnapshotPath) {
     Delivery s = snapshot(request, faults.snapshot);
     s.delay = d.delay;

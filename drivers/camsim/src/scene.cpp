@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "personalities.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 #include "ptzcov/fields/reader.hpp"
 
@@ -76,6 +77,32 @@ SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
   SimCamera cam;
   cam.id = c.string("id");
   if (cam.id.empty()) throw SceneError(c.path_of("id"), "must not be empty");
+  std::string protocol = "onvif";
+  c.read_string("protocol", protocol);
+  if (protocol == "vapix") {
+    cam.protocol = Protocol::kVapix;
+  } else if (protocol == "isapi") {
+    cam.protocol = Protocol::kIsapi;
+  } else if (protocol != "onvif") {
+    throw SceneError(c.path_of("protocol"), "must be \"onvif\", \"vapix\" or \"isapi\"");
+  }
+  if (const json* options = c.find("protocol_options")) {
+    if (cam.protocol == Protocol::kOnvif)
+      throw SceneError(c.path_of("protocol_options"), "only for \"vapix\" and \"isapi\"");
+    if (!options->is_object()) throw SceneError(c.path_of("protocol_options"), "must be an object");
+    cam.protocol_options = *options;
+  }
+  if (c.has("absolute")) {
+    if (cam.protocol == Protocol::kOnvif)
+      throw SceneError(c.path_of("absolute"), "only for \"vapix\" and \"isapi\"");
+    f::Object a = c.object("absolute");
+    a.read_boolean("pan", cam.absolute_pan);
+    a.read_boolean("tilt", cam.absolute_tilt);
+    a.read_boolean("zoom", cam.absolute_zoom);
+    a.finish();
+    if (!cam.absolute_pan && !cam.absolute_tilt && !cam.absolute_zoom)
+      throw SceneError(c.path_of("absolute"), "a PTZ camera moves at least one axis");
+  }
   cam.cal.position = c.vec3("position");
   if (!(cam.cal.position.array() > s.room_min.array()).all() ||
       !(cam.cal.position.array() < s.room_max.array()).all()) {
@@ -146,11 +173,26 @@ SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
   for (const char* scenario_field : {"R", "kappa", "sigma", "lambda", "limits"})
     (void)c.find(scenario_field);
   c.finish();
+  // The vendor interfaces report angles in fixed units: the scene's native ranges must be them.
+  if (cam.protocol == Protocol::kVapix) check_vapix_camera(cam, w);
+  if (cam.protocol == Protocol::kIsapi) check_isapi_camera(cam, w);
   cam.initial = drivers::to_native(cam.cal, cam.direction, cam.half_angle);
   return cam;
 }
 
 }  // namespace
+
+const char* to_string(Protocol protocol) noexcept {
+  switch (protocol) {
+    case Protocol::kOnvif:
+      return "onvif";
+    case Protocol::kVapix:
+      return "vapix";
+    case Protocol::kIsapi:
+      return "isapi";
+  }
+  return "onvif";
+}
 
 Tag parse_tag(const json& doc, const std::string& w) {
   f::Object t(doc, w);

@@ -1,6 +1,7 @@
 // SoapClient: the only place that knows how ONVIF authentication and error shapes look on the wire.
 #include "ptzcov/onvif/soap_client.hpp"
 
+#include "ptzcov/http/auth_client.hpp"
 #include "ptzcov/soap/wsse.hpp"
 
 namespace ptzcov::onvif {
@@ -17,34 +18,10 @@ Status make(StatusCode code, std::string message, int http_status = 0) {
   return s;
 }
 
-Status from_transport(const HttpResult& r, std::string_view what) {
-  const std::string msg = std::string(what) + ": " + r.message;
-  switch (r.error) {
-    case HttpError::kTimeout:
-      return make(StatusCode::kTimeout, msg);
-    case HttpError::kConnect:
-      return make(StatusCode::kUnreachable, msg);
-    case HttpError::kProtocol:
-    case HttpError::kTooLarge:
-    case HttpError::kNone:
-      break;
-  }
-  return make(StatusCode::kBadResponse, msg);
-}
-
 bool is_auth_fault(const soap::SoapFault& f) {
   const std::string_view sub = soap::local_part(f.subcode);
   return sub == "NotAuthorized" || sub == "FailedAuthentication" || sub == "InvalidSecurity" ||
          sub == "InvalidSecurityToken" || sub == "FailedCheck";
-}
-
-std::string describe_body(const std::string& body) {
-  if (soap::trim(body).empty()) return "an empty body";
-  const auto head = body.substr(0, 200);
-  if (head.find("<html") != std::string::npos || head.find("<HTML") != std::string::npos ||
-      head.find("<!DOCTYPE html") != std::string::npos)
-    return "an HTML page";
-  return "a non-SOAP body of " + std::to_string(body.size()) + " bytes";
 }
 
 }  // namespace
@@ -61,16 +38,6 @@ const char* to_string(AuthMode m) noexcept {
   return "unknown";
 }
 
-const char* to_string(DigestRequirement r) noexcept {
-  switch (r) {
-    case DigestRequirement::kAny:
-      return "any";
-    case DigestRequirement::kSha256:
-      return "sha256";
-  }
-  return "any";
-}
-
 SoapClient::SoapClient(std::string username, std::string password, LogSink log, HttpLimits limits,
                        AuthPreference preference, DigestRequirement digest)
     : username_(std::move(username)),
@@ -78,10 +45,10 @@ SoapClient::SoapClient(std::string username, std::string password, LogSink log, 
       log_(std::move(log)),
       http_(limits),
       preference_(preference),
-      digest_requirement_(digest) {}
+      digest_(digest) {}
 
 std::string SoapClient::digest_in_use() const {
-  return challenge_ ? soap::describe_strength(*challenge_) : std::string();
+  return digest_.in_use();
 }
 
 void SoapClient::log(LogLevel level, std::string_view message) const {
@@ -100,37 +67,6 @@ std::chrono::system_clock::time_point SoapClient::camera_now() const {
                             drivers::Clock::now() - camera_observed_at_);
 }
 
-bool SoapClient::take_challenge(const HttpResponse& r, std::string& error) {
-  const std::string header = r.header("WWW-Authenticate");
-  if (header.empty()) {
-    error = "HTTP 401 without a WWW-Authenticate challenge";
-    return false;
-  }
-  const auto list = soap::parse_www_authenticate(header, error);
-  if (!list) return false;
-  auto ch = soap::select_digest_challenge(*list, error);
-  if (!ch) return false;
-  if (digest_requirement_ == DigestRequirement::kSha256) {
-    if (const std::string weak = soap::weaker_than_sha256_auth(*ch); !weak.empty()) {
-      error = "refusing HTTP Digest: " + weak +
-              ", and this camera's \"digest\": \"sha256\" requires SHA-256 with qop=auth";
-      return false;
-    }
-  }
-  if (strongest_offered_) {
-    if (const std::string down = soap::digest_downgrade(*strongest_offered_, *ch); !down.empty()) {
-      error = "refusing HTTP Digest: " + down +
-              ": a downgrade, possibly forged by someone on the camera network";
-      return false;
-    }
-  }
-  // Never weaker than before (refused above), so this one is now the strongest seen.
-  strongest_offered_ = *ch;
-  challenge_ = std::move(ch);
-  nc_ = 0;
-  return true;
-}
-
 HttpResult SoapClient::send(const Url& url, const std::string& method, const std::string& body,
                             std::string_view content_type, drivers::Deadline deadline,
                             bool use_digest) {
@@ -141,10 +77,9 @@ HttpResult SoapClient::send(const Url& url, const std::string& method, const std
   req.target = url.target;
   req.body = body;
   if (!content_type.empty()) req.headers.emplace_back("Content-Type", std::string(content_type));
-  if (use_digest && challenge_) {
-    req.headers.emplace_back(
-        "Authorization",
-        soap::digest_authorization(*challenge_, username_, password_, method, url.target, ++nc_));
+  if (use_digest && digest_.ready()) {
+    req.headers.emplace_back("Authorization",
+                             digest_.authorization(username_, password_, method, url.target));
   }
   return http_.send(req, deadline);
 }
@@ -168,7 +103,7 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
   const std::string op(operation.substr(operation.rfind('/') + 1));
 
   bool digest =
-      have_credentials && challenge_.has_value() && (mode_ == AuthMode::kDigest || !authenticate);
+      have_credentials && digest_.ready() && (mode_ == AuthMode::kDigest || !authenticate);
   HttpResult r = send(url, "POST", envelope, content_type, deadline, digest);
   // A 401 with a Digest challenge: answer it (again, if our nonce went stale), resending the
   // full body. Two rounds at most, so a camera that keeps refusing cannot loop us. A refused
@@ -181,7 +116,7 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
                               r.response.status >= 400;
     if (!challenged && !wsse_refused) break;
     std::string why;
-    if (!take_challenge(r.response, why)) {
+    if (!digest_.take(r.response, why)) {
       refused = std::move(why);
       break;
     }
@@ -192,12 +127,11 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
       log(LogLevel::kInfo, op + ": WS-Security refused; trying HTTP Digest alone");
     }
     digest = true;
-    log(LogLevel::kDebug, op + ": answering an HTTP Digest challenge (" +
-                              std::string(soap::to_string(challenge_->algorithm)) + ")");
+    log(LogLevel::kDebug, op + ": answering an HTTP Digest challenge (" + digest_.in_use() + ")");
     r = send(url, "POST", envelope, content_type, deadline, true);
   }
   if (!r.ok()) {
-    Status s = from_transport(r, op);
+    Status s = http::transport_status(r, op);
     log(LogLevel::kWarning, s.message);
     return s;
   }
@@ -231,11 +165,12 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
     s.code = StatusCode::kHttpError;
     s.message =
         op + ": HTTP " + std::to_string(http) +
-        (out.kind == soap::SoapKind::kNotSoap ? " with " + describe_body(r.response.body) : "");
+        (out.kind == soap::SoapKind::kNotSoap ? " with " + http::describe_body(r.response.body)
+                                              : "");
   } else if (out.kind == soap::SoapKind::kNotSoap) {
     s.code = StatusCode::kBadResponse;
-    s.message = op + ": HTTP " + std::to_string(http) + " with " + describe_body(r.response.body) +
-                " (" + out.error + ")";
+    s.message = op + ": HTTP " + std::to_string(http) + " with " +
+                http::describe_body(r.response.body) + " (" + out.error + ")";
   } else {
     if (authenticate && have_credentials) {
       const AuthMode now = digest ? AuthMode::kDigest : AuthMode::kWsse;
@@ -252,19 +187,19 @@ Status SoapClient::call(const Url& url, std::string_view operation, std::string_
 }
 
 Status SoapClient::get(const Url& url, HttpResponse& out, drivers::Deadline deadline) {
-  HttpResult r = send(url, "GET", "", "", deadline, challenge_.has_value());
+  HttpResult r = send(url, "GET", "", "", deadline, digest_.ready());
   std::string refused;
   for (int round = 0; round < 2 && r.ok() && r.response.status == 401 && !username_.empty();
        ++round) {
     std::string why;
-    if (!take_challenge(r.response, why)) {
+    if (!digest_.take(r.response, why)) {
       refused = std::move(why);
       break;
     }
     r = send(url, "GET", "", "", deadline, true);
   }
   if (!r.ok()) {
-    Status s = from_transport(r, "snapshot GET");
+    Status s = http::transport_status(r, "snapshot GET");
     log(LogLevel::kWarning, s.message);
     return s;
   }

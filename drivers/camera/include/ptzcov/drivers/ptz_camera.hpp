@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ptzcov/drivers/axis_map.hpp"
+
 namespace ptzcov::drivers {
 
 using Clock = std::chrono::steady_clock;
@@ -29,10 +31,10 @@ const char* to_string(StatusCode code) noexcept;
 
 struct Status {
   StatusCode code = StatusCode::kOk;
-  std::string message;       // one line for logs and the API's last_error
-  std::string fault_code;    // SOAP Code/Value, when code == kSoapFault
-  std::string fault_subcode; // SOAP Subcode/Value, when present
-  int http_status = 0;       // last HTTP status seen, 0 when none
+  std::string message;        // one line for logs and the API's last_error
+  std::string fault_code;     // SOAP Code/Value, when code == kSoapFault
+  std::string fault_subcode;  // SOAP Subcode/Value, when present
+  int http_status = 0;        // last HTTP status seen, 0 when none
 
   bool ok() const noexcept { return code == StatusCode::kOk; }
   static Status Ok() { return {}; }
@@ -78,6 +80,17 @@ struct DeviceInfo {
   std::string serial;
 };
 
+// What a camera's own protocol says its native units mean, for the vendor drivers that report
+// angles: the pan and tilt maps in the mount frame (calibration.hpp's conventions) where the
+// device reports degrees, and the full horizontal angle of view at the zoom's native ends where
+// it reports them (VAPIX field angles). Empty members need the configuration's calibration.
+struct DeviceAxes {
+  std::optional<AxisMap> pan;
+  std::optional<AxisMap> tilt;
+  std::optional<double> hfov_deg_at_zoom_min;  // widest, at ranges().zoom.min
+  std::optional<double> hfov_deg_at_zoom_max;  // narrowest, at ranges().zoom.max
+};
+
 class PtzCamera {
  public:
   virtual ~PtzCamera() = default;
@@ -93,6 +106,8 @@ class PtzCamera {
   // Valid after a successful connect().
   virtual const DeviceInfo& device_info() const = 0;
   virtual const PtzRanges& ranges() const = 0;
+  // Valid after a successful connect(); ONVIF's generic spaces say nothing about angles.
+  virtual DeviceAxes device_axes() const { return {}; }
 };
 
 }  // namespace ptzcov::drivers

@@ -42,6 +42,10 @@ class SimDevice {
 
  private:
   Delivery soap(const HttpRequest& request);
+  // The vendor personalities (device_vapix.cpp, device_isapi.cpp): every path but /camsim/,
+  // after the transport faults (silent, latency, http_status) are applied.
+  Delivery vapix(const HttpRequest& request, const Faults& faults);
+  Delivery isapi(const HttpRequest& request, const Faults& faults);
   Delivery snapshot(const HttpRequest& request, SnapshotFault fault);
   Delivery control(const HttpRequest& request);
   HttpResponse tags_control(const HttpRequest& request, const std::string& path);
@@ -55,9 +59,10 @@ class SimDevice {
   SimClock now_;
   Authenticator auth_;
   std::shared_ptr<TagSet> tags_;
-  mutable std::mutex mutex_;  // guards motion_ and faults_
+  mutable std::mutex mutex_;  // guards motion_, faults_ and position_queries_
   drivers::Motion motion_;
   Faults faults_;
+  std::uint64_t position_queries_ = 0;  // for the personalities' stale-position quirks
 };
 
 }  // namespace ptzcov::camsim

@@ -24,8 +24,22 @@ inline constexpr const char* kDegreesPanTiltSpace =
 inline constexpr const char* kGenericZoomSpace =
     "http://www.onvif.org/ver10/tptz/ZoomSpaces/PositionGenericSpace";
 
+// Which HTTP interface a simulated camera serves (the scene's "protocol"); the motion model and
+// the renderer are the same for all three.
+enum class Protocol { kOnvif, kVapix, kIsapi };
+const char* to_string(Protocol protocol) noexcept;
+
 struct SimCamera {
   std::string id;
+  Protocol protocol = Protocol::kOnvif;
+  // The scene's "protocol_options": the personality's own knobs (its check function validates
+  // them; device_vapix.cpp and device_isapi.cpp say which).
+  nlohmann::json protocol_options = nlohmann::json::object();
+  // Axes the camera moves absolutely (the scene's "absolute", vapix and isapi only): a zoom-only
+  // unit has pan and tilt false.
+  bool absolute_pan = true;
+  bool absolute_tilt = true;
+  bool absolute_zoom = true;
   drivers::Calibration cal;     // position, mount, native maps, zoom table
   Eigen::Vector3d direction;    // initial view (scenario fields), unit
   double half_angle = 0.0;      // initial alpha, radians

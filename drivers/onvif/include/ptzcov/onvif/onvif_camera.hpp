@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "ptzcov/drivers/ptz_camera.hpp"
-#include "ptzcov/onvif/log.hpp"
+#include "ptzcov/http/log.hpp"
+#include "ptzcov/http/url.hpp"
 #include "ptzcov/onvif/parsers.hpp"
 #include "ptzcov/onvif/soap_client.hpp"
-#include "ptzcov/onvif/url.hpp"
 
 namespace ptzcov::onvif {
 

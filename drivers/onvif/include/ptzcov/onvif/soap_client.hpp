@@ -7,13 +7,29 @@
 #include <string_view>
 
 #include "ptzcov/drivers/ptz_camera.hpp"
-#include "ptzcov/onvif/http_client.hpp"
-#include "ptzcov/onvif/log.hpp"
-#include "ptzcov/onvif/url.hpp"
+#include "ptzcov/http/digest_session.hpp"
+#include "ptzcov/http/http_client.hpp"
+#include "ptzcov/http/log.hpp"
+#include "ptzcov/http/url.hpp"
 #include "ptzcov/soap/envelope.hpp"
 #include "ptzcov/soap/http_digest.hpp"
 
 namespace ptzcov::onvif {
+
+// The transport's names, shared with the vendor drivers (ptzcov_http).
+using http::DigestRequirement;
+using http::Headers;
+using http::HttpClient;
+using http::HttpError;
+using http::HttpLimits;
+using http::HttpRequest;
+using http::HttpResponse;
+using http::HttpResult;
+using http::LogLevel;
+using http::LogSink;
+using http::parse_url;
+using http::rebase;
+using http::Url;
 
 // What authenticated the last successful call; remembered so later calls skip the dance.
 enum class AuthMode {
@@ -27,14 +43,6 @@ const char* to_string(AuthMode m) noexcept;
 // WS-Security is refused and a Digest challenge comes with the refusal). kDigest: never send a
 // UsernameToken (for cameras whose WS-Security check is broken, e.g. by clock trouble).
 enum class AuthPreference { kAuto, kDigest };
-
-// Which HTTP Digest challenges are answered. Either way a camera that once offered SHA-256 (or
-// qop=auth) is refused a later weaker challenge: only someone between us and the camera gains
-// from a downgrade. kAny: the strongest the camera offers, MD5 and no-qop included (what most
-// cameras offer). kSha256: only SHA-256 (or SHA-256-sess) with qop=auth; anything else is
-// refused before a response is computed, so nothing crackable is ever sent.
-enum class DigestRequirement { kAny, kSha256 };
-const char* to_string(DigestRequirement r) noexcept;
 
 class SoapClient {
  public:
@@ -63,22 +71,15 @@ class SoapClient {
  private:
   HttpResult send(const Url& url, const std::string& method, const std::string& body,
                   std::string_view content_type, drivers::Deadline deadline, bool use_digest);
-  // Takes the response's Digest challenge for the next requests; false (and why) when there is
-  // none we can answer or it is one this client refuses (weaker than required or than before).
-  bool take_challenge(const HttpResponse& r, std::string& error);
 
   std::string username_;
   std::string password_;
   LogSink log_;
   HttpClient http_;
   AuthPreference preference_;
-  DigestRequirement digest_requirement_;
-  // The strongest challenge this camera has offered: a weaker one later is refused.
-  std::optional<soap::DigestChallenge> strongest_offered_;
   AuthMode mode_ = AuthMode::kUnknown;
   bool wsse_refused_ = false;
-  std::optional<soap::DigestChallenge> challenge_;
-  std::uint32_t nc_ = 0;
+  http::DigestSession digest_;  // Digest only: ONVIF cameras are not sent Basic
   std::optional<std::chrono::system_clock::time_point> camera_utc_;
   drivers::Clock::time_point camera_observed_at_{};
 };

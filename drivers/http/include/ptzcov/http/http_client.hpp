@@ -11,7 +11,7 @@
 
 #include "ptzcov/drivers/ptz_camera.hpp"
 
-namespace ptzcov::onvif {
+namespace ptzcov::http {
 
 using Headers = std::vector<std::pair<std::string, std::string>>;
 
@@ -67,4 +67,4 @@ class HttpClient {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace ptzcov::onvif
+}  // namespace ptzcov::http

@@ -1,11 +1,11 @@
 // URL parsing for service and snapshot addresses.
-#include "ptzcov/onvif/url.hpp"
+#include "ptzcov/http/url.hpp"
 
 #include <charconv>
 
 #include "ptzcov/soap/xml.hpp"
 
-namespace ptzcov::onvif {
+namespace ptzcov::http {
 
 std::string Url::to_string() const {
   const bool v6 = host.find(':') != std::string::npos;
@@ -85,4 +85,4 @@ Url rebase(const Url& advertised, const Url& configured) {
   return out;
 }
 
-}  // namespace ptzcov::onvif
+}  // namespace ptzcov::http

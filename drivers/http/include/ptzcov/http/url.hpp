@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace ptzcov::onvif {
+namespace ptzcov::http {
 
 struct Url {
   std::string scheme = "http";
@@ -24,4 +24,4 @@ std::optional<Url> parse_url(std::string_view text, std::string& error);
 // We keep the scheme, host and port we were configured with and take only the path and query.
 Url rebase(const Url& advertised, const Url& configured);
 
-}  // namespace ptzcov::onvif
+}  // namespace ptzcov::http

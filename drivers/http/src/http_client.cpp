@@ -1,5 +1,5 @@
 // HttpClient on Boost.Beast: each request is an async chain run under io_context::run_until.
-#include "ptzcov/onvif/http_client.hpp"
+#include "ptzcov/http/http_client.hpp"
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
@@ -9,10 +9,10 @@
 
 #include "ptzcov/soap/xml.hpp"
 
-namespace ptzcov::onvif {
+namespace ptzcov::http {
 namespace asio = boost::asio;
 namespace beast = boost::beast;
-namespace http = beast::http;
+namespace bhttp = beast::http;
 using tcp = asio::ip::tcp;
 
 std::string HttpResponse::header(std::string_view name) const {
@@ -34,8 +34,8 @@ struct Op {
   tcp::resolver resolver;
   beast::tcp_stream stream;
   beast::flat_buffer buffer;
-  http::request<http::string_body> req;
-  std::optional<http::response_parser<http::string_body>> parser;
+  bhttp::request<bhttp::string_body> req;
+  std::optional<bhttp::response_parser<bhttp::string_body>> parser;
   bool done = false;
   bool abandoned = false;
   HttpResult result;
@@ -43,11 +43,11 @@ struct Op {
 
 HttpError classify(const beast::error_code& ec) {
   if (ec == beast::error::timeout || ec == asio::error::timed_out) return HttpError::kTimeout;
-  if (ec == http::error::body_limit || ec == http::error::header_limit ||
-      ec == http::error::buffer_overflow)
+  if (ec == bhttp::error::body_limit || ec == bhttp::error::header_limit ||
+      ec == bhttp::error::buffer_overflow)
     return HttpError::kTooLarge;
-  if (ec.category() == http::make_error_code(http::error::end_of_stream).category() &&
-      ec != http::error::end_of_stream && ec != http::error::partial_message)
+  if (ec.category() == bhttp::make_error_code(bhttp::error::end_of_stream).category() &&
+      ec != bhttp::error::end_of_stream && ec != bhttp::error::partial_message)
     return HttpError::kProtocol;
   return HttpError::kConnect;
 }
@@ -58,7 +58,7 @@ void finish(const std::shared_ptr<Op>& op, const beast::error_code& ec, const ch
   if (ec) {
     op->result.error = classify(ec);
     std::string what = ec.message();
-    if (ec == http::error::end_of_stream || ec == http::error::partial_message)
+    if (ec == bhttp::error::end_of_stream || ec == bhttp::error::partial_message)
       what = "connection closed before a complete response";
     op->result.message = std::string(stage) + ": " + what;
   }
@@ -93,9 +93,9 @@ HttpResult HttpClient::send(const HttpRequest& r, drivers::Deadline deadline) no
     op->req.target(r.target);
     op->req.version(11);
     const std::string host = r.host.find(':') != std::string::npos ? "[" + r.host + "]" : r.host;
-    op->req.set(http::field::host, r.port == 80 ? host : host + ":" + std::to_string(r.port));
-    op->req.set(http::field::user_agent, "ptzcov");
-    op->req.set(http::field::connection, "close");
+    op->req.set(bhttp::field::host, r.port == 80 ? host : host + ":" + std::to_string(r.port));
+    op->req.set(bhttp::field::user_agent, "ptzcov");
+    op->req.set(bhttp::field::connection, "close");
     for (const auto& [k, v] : r.headers) op->req.set(k, v);
     op->req.body() = r.body;
     op->req.prepare_payload();
@@ -121,12 +121,12 @@ HttpResult HttpClient::send(const HttpRequest& r, drivers::Deadline deadline) no
     auto on_write = [op, on_read](beast::error_code ec, std::size_t) {
       if (op->abandoned) return;
       if (ec) return finish(op, ec, "sending the request");
-      http::async_read(op->stream, op->buffer, *op->parser, on_read);
+      bhttp::async_read(op->stream, op->buffer, *op->parser, on_read);
     };
     auto on_connect = [op, on_write](beast::error_code ec, const tcp::endpoint&) {
       if (op->abandoned) return;
       if (ec) return finish(op, ec, "connecting");
-      http::async_write(op->stream, op->req, on_write);
+      bhttp::async_write(op->stream, op->req, on_write);
     };
     const std::string port = std::to_string(r.port);
     beast::error_code addr_ec;
@@ -166,4 +166,4 @@ HttpResult HttpClient::send(const HttpRequest& r, drivers::Deadline deadline) no
   }
 }
 
-}  // namespace ptzcov::onvif
+}  // namespace ptzcov::http
