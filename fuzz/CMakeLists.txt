@@ -30,15 +30,17 @@ add_library(fuzz_parsers STATIC
   ${_root}/drivers/soap/src/xml.cpp ${_root}/drivers/soap/src/xml_writer.cpp
   ${_root}/drivers/soap/src/crypto.cpp ${_root}/drivers/soap/src/wsse.cpp
   ${_root}/drivers/soap/src/http_digest.cpp ${_root}/drivers/soap/src/envelope.cpp
-  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/http/src/url.cpp)
+  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/http/src/url.cpp
+  ${_root}/drivers/vapix/src/parsers.cpp)
 target_include_directories(fuzz_parsers PUBLIC ${_root}/drivers/soap/include
                                                ${_root}/drivers/onvif/include
                                                ${_root}/drivers/http/include
+                                               ${_root}/drivers/vapix/include
                                                ${_root}/drivers/camera/include)
 target_compile_options(fuzz_parsers PUBLIC ${_san})
 target_link_libraries(fuzz_parsers PUBLIC ptzcov_flags LibXml2::LibXml2 OpenSSL::Crypto)
 
-foreach(_target fuzz_soap_response fuzz_digest_challenge)
+foreach(_target fuzz_soap_response fuzz_digest_challenge fuzz_vapix_response)
   add_executable(${_target} ${_target}.cpp)
   target_link_libraries(${_target} PRIVATE fuzz_parsers)
   target_link_options(${_target} PRIVATE -fsanitize=fuzzer,address,undefined)
