@@ -1,8 +1,9 @@
 # Camera drivers: one subdirectory per component, each a target (the interface and calibration,
-# SOAP, the ONVIF client, the ONVIF camera simulator, the in-process fake driver).
+# SOAP, HTTP, the ONVIF and ISAPI clients, the ONVIF camera simulator, the in-process fake driver).
 add_subdirectory(camera)
 add_subdirectory(fake)
 add_subdirectory(soap)
 add_subdirectory(http)
+add_subdirectory(isapi)
 add_subdirectory(onvif)
 add_subdirectory(camsim)
