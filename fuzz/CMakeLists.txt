@@ -24,21 +24,23 @@ find_package(Boost 1.81 REQUIRED)
 
 set(_san -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
          -fno-omit-frame-pointer)
-# The camera-side parsers, compiled here with coverage instrumentation. Only the Beast-free parts
-# of the driver are needed, so these two targets build quickly.
+# The camera-side parsers (SOAP/ONVIF and ISAPI), compiled here with coverage instrumentation.
+# Only the Beast-free parts of the drivers are needed, so these targets build quickly.
 add_library(fuzz_parsers STATIC
   ${_root}/drivers/soap/src/xml.cpp ${_root}/drivers/soap/src/xml_writer.cpp
   ${_root}/drivers/soap/src/crypto.cpp ${_root}/drivers/soap/src/wsse.cpp
   ${_root}/drivers/soap/src/http_digest.cpp ${_root}/drivers/soap/src/envelope.cpp
-  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/http/src/url.cpp)
+  ${_root}/drivers/onvif/src/parsers.cpp ${_root}/drivers/http/src/url.cpp
+  ${_root}/drivers/isapi/src/parsers.cpp)
 target_include_directories(fuzz_parsers PUBLIC ${_root}/drivers/soap/include
                                                ${_root}/drivers/onvif/include
+                                               ${_root}/drivers/isapi/include
                                                ${_root}/drivers/http/include
                                                ${_root}/drivers/camera/include)
 target_compile_options(fuzz_parsers PUBLIC ${_san})
 target_link_libraries(fuzz_parsers PUBLIC ptzcov_flags LibXml2::LibXml2 OpenSSL::Crypto)
 
-foreach(_target fuzz_soap_response fuzz_digest_challenge)
+foreach(_target fuzz_soap_response fuzz_digest_challenge fuzz_isapi_response)
   add_executable(${_target} ${_target}.cpp)
   target_link_libraries(${_target} PRIVATE fuzz_parsers)
   target_link_options(${_target} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets in fuzz/ with clang and runs each for SECONDS (default 20):
-# the SOAP and Digest parsers seeded from the shared ONVIF fixtures, the API request path from
+# the SOAP and Digest parsers seeded from the shared ONVIF fixtures, the ISAPI parsers from
+# fuzz/corpus/isapi (tests/isapi/fixtures' bodies), the API request path from
 # fuzz/corpus/api_request (with fuzz/api_request.dict), snapshot decoding and tag detection from
 # the AprilTag photos and fuzz/corpus/snapshot. Exits non-zero if any target finds a crash.
 set -euo pipefail
@@ -39,12 +40,14 @@ Digest username="Mufasa", realm="testrealm@host.com", nonce="dcd98b7102dd2f0e8b1
 SEEDS
 
 status=0
-for target in fuzz_soap_response fuzz_digest_challenge fuzz_api_request fuzz_snapshot_detect; do
+for target in fuzz_soap_response fuzz_digest_challenge fuzz_isapi_response fuzz_api_request \
+    fuzz_snapshot_detect; do
   extra=()
   max_len=65536
   case "$target" in
     fuzz_soap_response) seed="$seeds/soap" ;;
     fuzz_digest_challenge) seed="$seeds/digest" ;;
+    fuzz_isapi_response) seed="$root/fuzz/corpus/isapi" ;;  # the recorded ISAPI bodies
     fuzz_api_request)
       seed="$root/fuzz/corpus/api_request"
       extra=(-dict="$root/fuzz/api_request.dict")
