@@ -297,6 +297,16 @@ TEST_F(IsapiCamsim, UnNamespacedBodiesOnChannelTwoAndStop) {
   EXPECT_GT(std::abs(r.pose.zoom - 250.0), 10.0);  // stopped well before the zoom's end
   std::vector<std::uint8_t> jpeg;
   EXPECT_TRUE(cam.snapshot(jpeg, in(seconds(10))).ok());
+  // This camera puts its error bodies under HTTP 200: still an error, the same one.
+  ASSERT_EQ(fault(1, R"({"soap_fault": {"code": "Sender", "subcode": "badParameters",
+                         "reason": "Invalid Operation", "operations": ["absolute"]}})"),
+            200);
+  const auto e = cam.absolute_move({100.0, 100.0, 20.0}, in(seconds(2)));
+  EXPECT_EQ(e.code, StatusCode::kInvalidArgument) << e.message;
+  EXPECT_EQ(e.http_status, 200);
+  EXPECT_EQ(e.message,
+            "absolute_move: camera answered statusCode 4 (Invalid Operation, badParameters) "
+            "with HTTP 200");
   // Channel 1 does not exist on this camera.
   auto c = config(1);
   c.channel = 1;

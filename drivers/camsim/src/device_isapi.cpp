@@ -27,8 +27,9 @@
 // with a ResponseStatus: its subcode is the subStatusCode (default badParameters for Sender,
 // deviceError for Receiver), its reason the statusString, HTTP 400 (Sender) or 500.
 //
-// protocol_options: {"channel": 1..32, "namespace": "ver20" | "ver10" | "none"} (the xmlns of
-// every body: Hikvision firmwares differ; "none" as some OEM firmwares).
+// protocol_options: {"channel": 1..32, "namespace": "ver20" | "ver10" | "none" (the xmlns of
+// every body: Hikvision firmwares differ; "none" as some OEM firmwares), "error_http_200": true
+// (injected ResponseStatus errors come with HTTP 200, as some firmwares answer)}.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -47,11 +48,13 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Options {
   int channel = 1;
   std::string xmlns = "http://www.hikvision.com/ver20/XMLSchema";
+  bool error_http_200 = false;
 };
 
 Options options_of(const nlohmann::json& j) {
   Options o;
   if (j.contains("channel")) o.channel = j.at("channel").get<int>();
+  if (j.contains("error_http_200")) o.error_http_200 = j.at("error_http_200").get<bool>();
   if (j.contains("namespace")) {
     const std::string ns = j.at("namespace").get<std::string>();
     o.xmlns = ns == "ver10"  ? "http://www.hikvision.com/ver10/XMLSchema"
@@ -167,8 +170,11 @@ void check_isapi_camera(const SimCamera& cam, const std::string& where) {
     } else if (key == "namespace") {
       require(value.is_string() && (value == "ver20" || value == "ver10" || value == "none"),
               opts + ".namespace", "must be \"ver20\", \"ver10\" or \"none\"");
+    } else if (key == "error_http_200") {
+      require(value.is_boolean(), opts + ".error_http_200", "must be true or false");
     } else {
-      throw SceneError(opts + "." + key, "unknown option (known: channel, namespace)");
+      throw SceneError(opts + "." + key,
+                       "unknown option (known: channel, namespace, error_http_200)");
     }
   }
 }
@@ -219,8 +225,10 @@ Delivery SimDevice::isapi(const HttpRequest& request, const Faults& faults) {
     const std::string sub = !faults.soap_fault.subcode.empty() ? faults.soap_fault.subcode
                             : sender                           ? "badParameters"
                                                                : "deviceError";
-    d.response =
-        response_status(sender ? 400 : 500, o, path, sender ? 4 : 3, faults.soap_fault.reason, sub);
+    d.response = response_status(o.error_http_200 ? 200
+                                 : sender         ? 400
+                                                  : 500,
+                                 o, path, sender ? 4 : 3, faults.soap_fault.reason, sub);
     return d;
   }
   const auto ok = [&] { return response_status(200, o, path, 1, "OK", "ok"); };
