@@ -59,7 +59,7 @@ class IsapiCamsim : public ::testing::Test {
     c.url = "http://127.0.0.1:" + std::to_string(base_ + cam);
     c.username = "admin";
     c.password = password;
-    c.channel = cam == 0 ? 1 : 2;
+    c.channel = cam == 1 ? 2 : 1;
     return c;
   }
 
@@ -314,6 +314,26 @@ TEST_F(IsapiCamsim, UnNamespacedBodiesOnChannelTwoAndStop) {
   const auto w = wrong.connect(in(seconds(5)));
   EXPECT_EQ(w.code, StatusCode::kUnsupported) << w.message;
   EXPECT_EQ(wrong.failed_step(), "capabilities");
+}
+
+TEST_F(IsapiCamsim, AZoomOnlyHeadAdvertisesNoPanTiltAndMovesItsZoom) {
+  ptzcov::isapi::IsapiCamera cam(config(2));
+  const auto s = cam.connect(in(seconds(5)));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_FALSE(cam.ranges().pan.present());
+  EXPECT_FALSE(cam.ranges().tilt.present());
+  EXPECT_EQ(cam.ranges().zoom.max, 250.0);
+  const auto axes = cam.device_axes();
+  EXPECT_FALSE(axes.pan || axes.tilt);
+  const auto before = server_->device(2)->position();
+  ASSERT_TRUE(cam.absolute_move({std::nullopt, std::nullopt, 200.0}, in(seconds(2))).ok());
+  const auto r = settled(cam);
+  EXPECT_NEAR(r.pose.zoom, 200.0, 1.0);
+  const auto after = server_->device(2)->position();
+  EXPECT_NEAR(after.pan, before.pan, 1e-9);  // the values sent for pan/tilt were held, not moved
+  EXPECT_NEAR(after.tilt, before.tilt, 1e-9);
+  const auto pan = cam.absolute_move({100.0, std::nullopt, std::nullopt}, in(seconds(2)));
+  EXPECT_EQ(pan.code, StatusCode::kUnsupported) << pan.message;
 }
 
 // The scene checks (no sockets).
