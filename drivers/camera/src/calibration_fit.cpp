@@ -2,6 +2,7 @@
 #include "ptzcov/drivers/calibration_fit.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <sstream>
 
@@ -26,7 +27,12 @@ std::optional<Range> overlap(const char* axis, double lo, double hi, const Range
                          " axis: it is not moved");
     return std::nullopt;
   }
-  const Range r{std::max(lo, advertised.min), std::min(hi, advertised.max)};
+  Range r{std::max(lo, advertised.min), std::min(hi, advertised.max), advertised.step};
+  if (r.step > 0.0) {
+    // Ends on the device's grid, inside the overlap, so that a clamped target is one it takes.
+    r.min = std::ceil(r.min / r.step - kSlack) * r.step;
+    r.max = std::floor(r.max / r.step + kSlack) * r.step;
+  }
   if (!r.present()) {
     mismatches.push_back(calibrated + " does not overlap the advertised " +
                          span(advertised.min, advertised.max) + ": " + axis + " is not moved");
@@ -56,15 +62,29 @@ void restrict_zoom(ZoomTable& t, const Range& r) {
   t = std::move(cut);
 }
 
+// Inside the range and, for a stepped axis, on its grid (the ends are on it: see overlap()).
+double on_device(double v, const Range& r) {
+  if (r.step > 0.0) v = std::round(v / r.step) * r.step;
+  return std::clamp(v, r.min, r.max);
+}
+
 std::optional<double> clamped(const std::optional<double>& v, const Range& r) {
   if (!v || !r.present()) return std::nullopt;
-  return std::clamp(*v, r.min, r.max);
+  return on_device(*v, r);
 }
 
 }  // namespace
 
 MoveRequest CalibrationFit::clamp(const MoveRequest& move) const {
   return {clamped(move.pan, pan), clamped(move.tilt, tilt), clamped(move.zoom, zoom)};
+}
+
+NativePose CalibrationFit::reachable(const NativePose& pose) const {
+  NativePose out = pose;
+  if (pan.present()) out.pan = on_device(pose.pan, pan);
+  if (tilt.present()) out.tilt = on_device(pose.tilt, tilt);
+  if (zoom.present()) out.zoom = on_device(pose.zoom, zoom);
+  return out;
 }
 
 CalibrationFit fit_calibration(const Calibration& calibration, const PtzRanges& advertised) {

@@ -84,6 +84,49 @@ Calibration calibration_from_json(const nlohmann::json& value, const Eigen::Vect
   return c;
 }
 
+CalibrationSpec calibration_spec_from_json(const nlohmann::json& value,
+                                           const Eigen::Vector3d& position,
+                                           const std::string& where) {
+  f::Object j(value, where);
+  CalibrationSpec spec;
+  spec.position = position;
+  if (j.has("mount")) spec.mount = rotation_from_json(j.at("mount"), j.path_of("mount"));
+  for (auto [key, axis] : {std::pair{"pan", &spec.pan}, std::pair{"tilt", &spec.tilt}}) {
+    if (!j.has(key)) continue;
+    f::Object a = j.object(key);
+    *axis = axis_from_json(a);
+    a.finish();
+  }
+  if (j.has("zoom")) {
+    f::Object zoom = j.object("zoom");
+    if (zoom.has("table")) {
+      spec.zoom = zoom_table_from_json(zoom.at("table"), zoom.path_of("table"));
+    } else {
+      f::Object lens = zoom.object("lens");
+      Lens l{lens.positive("wide_vfov_deg") * kDeg, lens.positive("tele_vfov_deg") * kDeg,
+             lens.positive("zoom_ratio")};
+      if (!(l.wide_vfov < std::numbers::pi))
+        throw f::FieldError(lens.path_of("wide_vfov_deg"), "must be below 180");
+      if (!(l.tele_vfov < l.wide_vfov))
+        throw f::FieldError(lens.path_of("tele_vfov_deg"), "must be below wide_vfov_deg");
+      if (!(l.zoom_ratio > 1.0)) throw f::FieldError(lens.path_of("zoom_ratio"), "must be > 1");
+      lens.finish();
+      spec.lens = l;
+    }
+    zoom.finish();
+  }
+  j.finish();
+  // What is given must be valid on its own: check it with placeholders for the rest.
+  Calibration probe;
+  probe.position = spec.position;
+  probe.mount = spec.mount;
+  probe.pan = spec.pan.value_or(AxisMap{-1.0, 1.0, -std::numbers::pi, std::numbers::pi});
+  probe.tilt = spec.tilt.value_or(AxisMap{-1.0, 1.0, -0.5 * std::numbers::pi, 0.0});
+  probe.zoom = spec.zoom.value_or(ZoomTable{{{0.0, 0.2}, {1.0, 0.1}}});
+  if (auto e = validate(probe)) throw f::FieldError(where, *e);
+  return spec;
+}
+
 nlohmann::json calibration_to_json(const Calibration& cal) {
   nlohmann::json m = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) {

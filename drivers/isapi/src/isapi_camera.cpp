@@ -170,6 +170,8 @@ Status IsapiCamera::connect(drivers::Deadline deadline) {
   }
   if (caps.elevation) ranges_.tilt = *caps.elevation;
   if (caps.zoom) ranges_.zoom = *caps.zoom;
+  // ISAPI's values are integers: tenths of a degree, the zoom ratio in tenths.
+  ranges_.pan.step = ranges_.tilt.step = ranges_.zoom.step = 1.0;
   if (ranges_.pan.present() || ranges_.tilt.present())
     ranges_.pan_tilt_space = "isapi:AbsoluteHigh azimuth/elevation (tenths of a degree)";
   if (ranges_.zoom.present()) ranges_.zoom_space = "isapi:AbsoluteHigh absoluteZoom (ratio x 10)";

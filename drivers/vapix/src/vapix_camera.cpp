@@ -151,6 +151,7 @@ Status VapixCamera::connect(drivers::Deadline deadline) {
   ranges_.pan = params_.pan;
   ranges_.tilt = params_.tilt;
   ranges_.zoom = params_.zoom;
+  ranges_.zoom.step = 1.0;  // zoom is an integer 1..9999; pan and tilt take 4 decimals
   ranges_.pan_tilt_space = "vapix:degrees";
   ranges_.zoom_space = "vapix:zoom-1-9999";
   if (!ranges_.pan.present() && !ranges_.tilt.present() && !ranges_.zoom.present()) {

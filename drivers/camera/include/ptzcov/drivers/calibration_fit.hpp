@@ -20,8 +20,13 @@ struct CalibrationFit {
   // One line per axis whose calibrated range leaves the advertised one; empty when they agree.
   std::vector<std::string> mismatches;
 
-  // The move clamped into the overlaps; axes that cannot move are dropped.
+  // The move clamped into the overlaps (and onto a stepped axis' grid); axes that cannot move
+  // are dropped.
   MoveRequest clamp(const MoveRequest& move) const;
+  // Where the camera ends up when sent `pose`: clamp()'s values, the axes it cannot move as
+  // they are. What the loop judges convergence by, so that a camera whose resolution cannot hit
+  // the exact target still comes to rest.
+  NativePose reachable(const NativePose& pose) const;
 };
 
 CalibrationFit fit_calibration(const Calibration& calibration, const PtzRanges& advertised);

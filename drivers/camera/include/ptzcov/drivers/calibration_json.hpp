@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/drivers/calibration_spec.hpp"
 #include "ptzcov/fields/reader.hpp"
 
 namespace ptzcov::drivers {
@@ -30,6 +31,13 @@ ZoomTable zoom_table_from_json(const nlohmann::json& value, const std::string& w
 // Parses and validates (validate() errors come back under `where`).
 Calibration calibration_from_json(const nlohmann::json& value, const Eigen::Vector3d& position,
                                   const std::string& where);
+// A calibration that may leave parts to the camera (the vendor drivers): "mount" defaults to
+// level (identity), "pan", "tilt" and "zoom" may be missing, and "zoom" may be a lens instead of
+// a table: {"lens": {"wide_vfov_deg": 28, "tele_vfov_deg": 2.5, "zoom_ratio": 12}}. What is
+// given is validated as calibration_from_json does.
+CalibrationSpec calibration_spec_from_json(const nlohmann::json& value,
+                                           const Eigen::Vector3d& position,
+                                           const std::string& where);
 // Mount as a matrix, so a round trip is exact.
 nlohmann::json calibration_to_json(const Calibration& cal);
 

@@ -62,6 +62,9 @@ struct MoveRequest {
 struct Range {
   double min = 0.0;
   double max = 0.0;
+  // The device's resolution in native units: it takes and reports multiples of it (ISAPI's
+  // whole tenths of a degree, VAPIX's whole zoom steps); 0 is continuous.
+  double step = 0.0;
   bool present() const noexcept { return max > min; }  // Min == Max means the axis is missing
 };
 
@@ -89,6 +92,7 @@ struct DeviceAxes {
   std::optional<AxisMap> tilt;
   std::optional<double> hfov_deg_at_zoom_min;  // widest, at ranges().zoom.min
   std::optional<double> hfov_deg_at_zoom_max;  // narrowest, at ranges().zoom.max
+  std::optional<double> image_aspect;          // width / height of the images, when known
 };
 
 class PtzCamera {
