@@ -40,8 +40,8 @@ TEST(DigestSession, AnswersTheStrongestDigestAndTheServerAcceptsIt) {
   EXPECT_TRUE(soap::verify_digest_authorization(*parsed, "GET", "pw"));
   EXPECT_FALSE(soap::verify_digest_authorization(*parsed, "GET", "other"));
   // The nonce count goes up with each request on the same challenge.
-  const auto second = soap::parse_digest_authorization(s.authorization("admin", "pw", "PUT", "/"),
-                                                       error);
+  const auto second =
+      soap::parse_digest_authorization(s.authorization("admin", "pw", "PUT", "/"), error);
   ASSERT_TRUE(second) << error;
   EXPECT_EQ(second->nc, "00000002");
 }
@@ -61,7 +61,8 @@ TEST(DigestSession, BasicWhenAllowedSendsTheCredentialsBase64) {
   ASSERT_TRUE(s.take(unauthorized({"Basic realm=\"AXIS\""}), error)) << error;
   EXPECT_TRUE(s.basic());
   EXPECT_EQ(s.in_use(), "Basic");
-  EXPECT_EQ(s.authorization("root", "pass", "GET", "/"), "Basic " + soap::base64_encode("root:pass"));
+  EXPECT_EQ(s.authorization("root", "pass", "GET", "/"),
+            "Basic " + soap::base64_encode("root:pass"));
 }
 
 TEST(DigestSession, DigestIsPreferredOverBasicEvenWhenBasicIsAllowed) {
