@@ -22,6 +22,7 @@ add_library(ptzcov_daemon
   src/tags_config.cpp
   src/tokens.cpp)
 target_include_directories(ptzcov_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif ptzcov_fake
+target_link_libraries(ptzcov_daemon PUBLIC nlohmann_json::nlohmann_json ptzcov_coverage ptzcov_camera ptzcov_onvif ptzcov_vapix ptzcov_isapi
+                                           ptzcov_fake
                                            ptzcov_vision
                                     PRIVATE ptzcov_flags ptzcov_fields ptzcov_camera_model ptzcov_scenario ptzcov_render ptzcov_soap)

@@ -6,7 +6,9 @@
 
 #include "ptzcov/daemon/log.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
+#include "ptzcov/isapi/isapi_camera.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
+#include "ptzcov/vapix/vapix_camera.hpp"
 
 namespace ptzcov::daemon {
 namespace {
@@ -25,10 +27,48 @@ LogLevel daemon_level(http::LogLevel level) {
   return LogLevel::kInfo;
 }
 
+// The sink is called on the thread calling the driver; daemon::log is safe from any thread.
+http::LogSink sink_for(const CameraConfig& config) {
+  return [prefix = config.id + ": "](http::LogLevel level, std::string_view message) {
+    log(daemon_level(level), prefix + std::string(message));
+  };
+}
+
+http::DigestRequirement digest_of(const CameraConfig& config) {
+  return config.digest == "sha256" ? http::DigestRequirement::kSha256
+                                   : http::DigestRequirement::kAny;
+}
+
+http::BasicPolicy basic_of(const CameraConfig& config) {
+  return config.basic_auth ? http::BasicPolicy::kAllow : http::BasicPolicy::kRefuse;
+}
+
 }  // namespace
 
 std::unique_ptr<drivers::PtzCamera> make_camera(const CameraConfig& config) {
   if (config.driver == "onvif") return make_onvif_camera(config);
+  if (config.driver == "vapix") {
+    vapix::VapixConfig c;
+    c.url = config.url;
+    c.username = config.user;
+    c.password = config.password;
+    c.digest = digest_of(config);
+    c.basic = basic_of(config);
+    c.log = sink_for(config);
+    c.camera = config.channel;
+    return std::make_unique<vapix::VapixCamera>(std::move(c));
+  }
+  if (config.driver == "isapi") {
+    isapi::IsapiConfig c;
+    c.url = config.url;
+    c.username = config.user;
+    c.password = config.password;
+    c.digest = digest_of(config);
+    c.basic = basic_of(config);
+    c.log = sink_for(config);
+    c.channel = config.channel;
+    return std::make_unique<isapi::IsapiCamera>(std::move(c));
+  }
   if (config.driver == "fake") return make_fake_camera(config);
   throw std::invalid_argument("camera " + config.id + ": unknown driver \"" + config.driver + "\"");
 }
@@ -39,12 +79,8 @@ std::unique_ptr<drivers::PtzCamera> make_onvif_camera(const CameraConfig& config
   c.username = config.user;
   c.password = config.password;
   c.profile_token = config.profile;
-  c.digest =
-      config.digest == "sha256" ? http::DigestRequirement::kSha256 : http::DigestRequirement::kAny;
-  // The sink is called on the thread calling the driver; daemon::log is safe from any thread.
-  c.log = [prefix = config.id + ": "](http::LogLevel level, std::string_view message) {
-    log(daemon_level(level), prefix + std::string(message));
-  };
+  c.digest = digest_of(config);
+  c.log = sink_for(config);
   return std::make_unique<onvif::OnvifCamera>(std::move(c));
 }
 

@@ -56,11 +56,24 @@ void CameraLink::fail(const drivers::Status& status, const LoopConfig& loop,
                         std::chrono::duration<double>(backoff_s_));
 }
 
-void CameraLink::fit_ranges() {
-  fit_ = drivers::fit_calibration(config_.calibration, driver_->ranges());
-  if (fit_.mismatches == logged_mismatches_) return;
+bool CameraLink::fit_ranges() {
+  drivers::Calibration calibration = config_.calibration;
+  if (config_.partial) {
+    std::string error;
+    auto resolved = drivers::resolve_calibration(*config_.partial, driver_->device_axes(),
+                                                 driver_->ranges(), error);
+    if (!resolved) {
+      calibration_problem_ = "calibration." + error;
+      return false;
+    }
+    calibration = std::move(*resolved);
+  }
+  calibration_problem_.clear();
+  fit_ = drivers::fit_calibration(calibration, driver_->ranges());
+  if (fit_.mismatches == logged_mismatches_) return true;
   for (const auto& m : fit_.mismatches) log_warning(config_.id + ": " + m);
   logged_mismatches_ = fit_.mismatches;
+  return true;
 }
 
 std::string CameraLink::standing() const {
@@ -77,8 +90,16 @@ bool CameraLink::refresh(const LoopConfig& loop, drivers::Clock::time_point now)
       fail(s, loop, now);
       return false;
     }
+    if (!fit_ranges()) {
+      // Connected, but the camera does not report what the config left to it: nothing to move
+      // it by. Retried with the usual backoff (a firmware update or a reconfiguration mends it).
+      drivers::Status s;
+      s.code = drivers::StatusCode::kUnsupported;
+      s.message = calibration_problem_;
+      fail(s, loop, now);
+      return false;
+    }
     connected_ = true;
-    fit_ranges();
   }
   drivers::PtzReading r;
   if (const auto s = driver_->read(r, after(loop.io_timeout_s)); !s.ok()) {
@@ -106,13 +127,20 @@ bool CameraLink::same_connection(const CameraConfig& other) const {
   return config_.id == other.id && config_.driver == other.driver && config_.url == other.url &&
          config_.user == other.user && config_.password == other.password &&
          config_.profile == other.profile && config_.digest == other.digest &&
+         config_.channel == other.channel && config_.basic_auth == other.basic_auth &&
          config_.fake == other.fake;
 }
 
 void CameraLink::update_config(CameraConfig config) {
   config_ = std::move(config);
   if (connected_) {
-    fit_ranges();
+    if (!fit_ranges()) {
+      // The new calibration leaves to the camera what it cannot report: reconnect to say so.
+      connected_ = false;
+      online_ = false;
+      last_error_ = std::string(drivers::to_string(drivers::StatusCode::kUnsupported)) + ": " +
+                    calibration_problem_;
+    }
   } else {
     fit_.calibration = config_.calibration;
   }

@@ -118,7 +118,7 @@ void check_camera_url(const std::string& url, const std::string& path) {
   // The ONVIF driver has no TLS: an https:// URL would pass here and fail on every connect.
   if (url.rfind("https://", 0) == 0) {
     throw ScenarioError(path,
-                        "https:// is not supported: the ONVIF driver has no TLS to cameras; use "
+                        "https:// is not supported: the camera drivers have no TLS; use "
                         "the camera's http:// address on the camera network");
   }
   if (url.rfind("http://", 0) != 0) throw ScenarioError(path, "must be an http:// URL");
@@ -137,9 +137,10 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
   });
   problems.check([&] {
     j.read_string("driver", cam.driver);
-    if (cam.driver != "onvif" && cam.driver != "fake") {
-      throw ScenarioError(j.path_of("driver"),
-                          "unknown driver \"" + cam.driver + "\" (known: onvif, fake)");
+    if (cam.driver != "onvif" && cam.driver != "vapix" && cam.driver != "isapi" &&
+        cam.driver != "fake") {
+      throw ScenarioError(j.path_of("driver"), "unknown driver \"" + cam.driver +
+                                                   "\" (known: onvif, vapix, isapi, fake)");
     }
   });
   problems.check([&] {
@@ -163,8 +164,28 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
                           "must be \"any\" (the strongest HTTP Digest the camera offers, MD5 "
                           "included) or \"sha256\" (only SHA-256 with qop=auth)");
     }
-    if (cam.driver != "onvif")
-      throw ScenarioError(j.path_of("digest"), "only for \"driver\": \"onvif\"");
+    if (cam.driver == "fake")
+      throw ScenarioError(j.path_of("digest"),
+                          "only for \"driver\": \"onvif\", \"vapix\" or \"isapi\"");
+  });
+  const bool vendor = cam.driver == "vapix" || cam.driver == "isapi";
+  problems.check([&] {
+    if (!j.find("basic_auth")) return;
+    j.read_boolean("basic_auth", cam.basic_auth);
+    if (!vendor)
+      throw ScenarioError(j.path_of("basic_auth"),
+                          "only for \"driver\": \"vapix\" or \"isapi\" (ONVIF cameras get "
+                          "WS-Security or HTTP Digest)");
+  });
+  problems.check([&] {
+    // VAPIX's word for the video channel is "camera", ISAPI's "channel": each driver its own.
+    for (const auto& [key, driver] :
+         {std::pair{"camera", "vapix"}, std::pair{"channel", "isapi"}}) {
+      if (!j.find(key)) continue;
+      if (cam.driver != driver)
+        throw ScenarioError(j.path_of(key), std::string("only for \"driver\": \"") + driver + "\"");
+      j.read_integer(key, cam.channel, 1, 64);
+    }
   });
   problems.check([&] { j.read_positive("R", cam.params.R); });
   problems.check([&] { j.read_positive("kappa", cam.params.kappa); });
@@ -173,6 +194,23 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
   problems.check([&] {
     const fields::Json* calibration = j.find("calibration");
     const Eigen::Vector3d position = j.vec3("position");
+    if (vendor) {
+      // The vendor interfaces report angles: what the config leaves out comes from the camera.
+      static const fields::Json kLevel = fields::Json::object();
+      drivers::CalibrationSpec spec = drivers::calibration_spec_from_json(
+          calibration ? *calibration : kLevel, position, j.path_of("calibration"));
+      cam.calibration.position = spec.position;
+      cam.calibration.mount = spec.mount;
+      if (spec.complete()) {
+        cam.calibration.pan = *spec.pan;
+        cam.calibration.tilt = *spec.tilt;
+        cam.calibration.zoom = *spec.zoom;
+      } else {
+        cam.partial = std::move(spec);
+      }
+      calibrated = true;
+      return;
+    }
     if (!calibration) throw ScenarioError(j.path_of("calibration"), "missing");
     cam.calibration =
         drivers::calibration_from_json(*calibration, position, j.path_of("calibration"));

@@ -110,8 +110,8 @@ IterationReport ControlLoop::step() {
     const auto& cal = links_[online[k]].calibration();
     const coverage::Camera& next = law.next[k];
     r.cell_mass = law.start.cells[k].mass;
-    const drivers::NativePose target =
-        drivers::to_native(cal, next.direction, next.half_angle, r.native);
+    const drivers::NativePose target = links_[online[k]].reachable(
+        drivers::to_native(cal, next.direction, next.half_angle, r.native));
     const drivers::ModelPose reached = drivers::to_model(cal, target);
     r.target_native = target;
     r.target_direction = reached.v;

@@ -49,14 +49,15 @@ TEST(ConfigVendor, AVapixCameraNeedsNoCalibrationAtAll) {
 }
 
 TEST(ConfigVendor, AnIsapiCameraTakesAChannelALensAndBasicWhenAskedFor) {
-  const auto config = daemon::parse_config(
-      site({{"driver", "isapi"},
-            {"url", "http://127.0.0.1:9001"},
-            {"channel", 2},
-            {"basic_auth", true},
-            {"calibration",
-             {{"mount", {{"yaw_deg", 90}}},
-              {"zoom", {{"lens", {{"wide_vfov_deg", 30}, {"tele_vfov_deg", 2.5}, {"zoom_ratio", 12}}}}}}}}));
+  const auto config = daemon::parse_config(site(
+      {{"driver", "isapi"},
+       {"url", "http://127.0.0.1:9001"},
+       {"channel", 2},
+       {"basic_auth", true},
+       {"calibration",
+        {{"mount", {{"yaw_deg", 90}}},
+         {"zoom",
+          {{"lens", {{"wide_vfov_deg", 30}, {"tele_vfov_deg", 2.5}, {"zoom_ratio", 12}}}}}}}}));
   const auto& cam = config.cameras.at(0);
   EXPECT_EQ(cam.channel, 2);
   EXPECT_TRUE(cam.basic_auth);
@@ -66,14 +67,14 @@ TEST(ConfigVendor, AnIsapiCameraTakesAChannelALensAndBasicWhenAskedFor) {
 }
 
 TEST(ConfigVendor, ACompleteCalibrationIsUsedAsItIs) {
-  const auto config = daemon::parse_config(site(
-      {{"driver", "vapix"},
-       {"url", "http://127.0.0.1:9001"},
-       {"calibration",
-        {{"mount", {{"yaw_deg", 0}}},
-         {"pan", {{"native", {-180, 180}}, {"angle_deg", {-180, 180}}}},
-         {"tilt", {{"native", {-90, 0}}, {"angle_deg", {-90, 0}}}},
-         {"zoom", {{"table", {{1, 20}, {9999, 1}}}}}}}}));
+  const auto config =
+      daemon::parse_config(site({{"driver", "vapix"},
+                                 {"url", "http://127.0.0.1:9001"},
+                                 {"calibration",
+                                  {{"mount", {{"yaw_deg", 0}}},
+                                   {"pan", {{"native", {-180, 180}}, {"angle_deg", {-180, 180}}}},
+                                   {"tilt", {{"native", {-90, 0}}, {"angle_deg", {-90, 0}}}},
+                                   {"zoom", {{"table", {{1, 20}, {9999, 1}}}}}}}}));
   EXPECT_FALSE(config.cameras.at(0).partial.has_value());
   EXPECT_EQ(config.cameras.at(0).calibration.zoom.points.size(), 2u);
 }

@@ -16,6 +16,11 @@
 // Either way the camera stays online and last_error() says what happened; a timeout thus costs
 // the loop one settle_timeout_s, not one per iteration.
 //
+// Calibration from the camera: a vendor camera's config may leave pan, tilt or zoom to what the
+// camera reports (CameraConfig::partial); on connect it is completed from the driver's
+// device_axes() and ranges(), and a camera that does not report what was left to it stays
+// offline with the missing field named.
+//
 // Ranges: on connect, each axis of the calibration is cut to its overlap with the range the
 // camera advertises (drivers::fit_calibration). calibration() is the cut one, the one the loop
 // computes targets with, and moves are clamped into the overlap, so a calibration that asks for
@@ -58,6 +63,10 @@ class CameraLink {
   // The configured calibration, cut to the advertised ranges once connected.
   const drivers::Calibration& calibration() const noexcept { return fit_.calibration; }
   const std::vector<std::string>& range_mismatches() const noexcept { return fit_.mismatches; }
+  // Where a move to `pose` takes the camera (drivers::CalibrationFit::reachable).
+  drivers::NativePose reachable(const drivers::NativePose& pose) const {
+    return fit_.reachable(pose);
+  }
 
   enum class Announced { kNothing, kOnline, kOffline };
   // The camera's online/offline transition since the previous call, once: kOnline when it is
@@ -89,7 +98,10 @@ class CameraLink {
 
  private:
   void fail(const drivers::Status& status, const LoopConfig& loop, drivers::Clock::time_point now);
-  void fit_ranges();             // after connect or a new calibration
+  // After connect or a new calibration: completes a partial calibration from the camera's report
+  // and cuts it to the advertised ranges. False (calibration_problem_ says why) when the camera
+  // does not report what the configuration left to it.
+  bool fit_ranges();
   std::string standing() const;  // last_error while online
 
   CameraConfig config_;
@@ -101,6 +113,7 @@ class CameraLink {
   Announced announced_ = Announced::kNothing;
   std::string last_error_;
   std::string settle_problem_;  // why the camera is stuck or unsettled
+  std::string calibration_problem_;
   bool move_status_stuck_ = false;
   bool unsettled_ = false;
   std::optional<drivers::PtzReading> reading_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,23 +16,34 @@
 #include "ptzcov/coverage/grid.hpp"
 #include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration.hpp"
+#include "ptzcov/drivers/calibration_spec.hpp"
 #include "ptzcov/fake/fake_options.hpp"
 
 namespace ptzcov::daemon {
 
 struct CameraConfig {
   std::string id;
-  std::string driver = "onvif";  // "onvif", or "fake": in-process, no url or credentials
-  std::string url;  // the device service, e.g. http://127.0.0.1:8081/onvif/device_service
+  // "onvif"; "vapix" (Axis) or "isapi" (Hikvision), the vendors' HTTP interfaces; or "fake":
+  // in-process, no url or credentials.
+  std::string driver = "onvif";
+  // onvif: the device service, e.g. http://127.0.0.1:8081/onvif/device_service; vapix and isapi:
+  // the camera's base address, e.g. http://127.0.0.1:8082
+  std::string url;
   std::string user;
-  std::string password;  // never returned by the API
-  std::string profile;   // media profile token; empty: the first with PTZ
+  std::string password;     // never returned by the API
+  std::string profile;      // media profile token; empty: the first with PTZ
+  int channel = 1;          // vapix: the camera= index; isapi: the PTZ channel
+  bool basic_auth = false;  // vapix, isapi: a camera offering only HTTP Basic gets the password
   // HTTP Digest answered: "any" (the strongest offered; MD5 too) or "sha256" (only SHA-256 with
   // qop=auth). Either way a weaker challenge than the camera offered before is refused.
   std::string digest = "any";
-  fake::Options fake;                // the fake driver's device (fake_options.hpp)
-  drivers::Calibration calibration;  // holds the position
-  coverage::SensingParams params;    // the model's unless the camera overrides R/kappa/sigma/lambda
+  fake::Options fake;  // the fake driver's device (fake_options.hpp)
+  // Holds the position and mount. Complete unless `partial` is set: a vendor camera's config may
+  // leave pan, tilt or zoom to what the camera reports, and the CameraLink completes `partial`
+  // at connect (drivers::resolve_calibration); until then only position and mount are real.
+  drivers::Calibration calibration;
+  std::optional<drivers::CalibrationSpec> partial;
+  coverage::SensingParams params;  // the model's unless the camera overrides R/kappa/sigma/lambda
 };
 
 struct LoopConfig {
