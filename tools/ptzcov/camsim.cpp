@@ -21,8 +21,9 @@ constexpr const char* kUsage =
     "usage: ptzcov camsim SCENE.json [--port-base N] [--only ID[,ID]] [--bind 127.0.0.1]\n"
     "                     [--print-config [--no-tags]]\n"
     "\n"
-    "Serves the scene's cameras as ONVIF devices over HTTP: camera i (from 0) on port\n"
-    "N + i (default 8081), device service at /onvif/device_service. --only serves a\n"
+    "Serves the scene's cameras over HTTP as ONVIF devices (device service at\n"
+    "/onvif/device_service), or as Axis VAPIX or Hikvision ISAPI units for a camera whose\n"
+    "\"protocol\" says so: camera i (from 0) on port N + i (default 8081). --only serves a\n"
     "subset on the same ports. --bind must be a loopback address. --print-config prints\n"
     "the ptzcovd configuration for these cameras and exits; for a scene with tags its\n"
     "density is the base alone and its \"tags\" section makes ptzcovd scan for them;\n"
@@ -128,8 +129,11 @@ int run_camsim(Args args) {
     server.start();
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
       if (server.device(i) == nullptr) continue;
-      std::printf("camsim: %s on http://%s:%d/onvif/device_service\n", scene.cameras[i].id.c_str(),
-                  bind.c_str(), server.port(i));
+      const auto& cam = scene.cameras[i];
+      // Where its driver is pointed: the ONVIF device service, or a vendor camera's base address.
+      std::printf("camsim: %s (%s) on http://%s:%d%s\n", cam.id.c_str(),
+                  camsim::to_string(cam.protocol), bind.c_str(), server.port(i),
+                  cam.protocol == camsim::Protocol::kOnvif ? "/onvif/device_service" : "");
     }
     std::printf("camsim: ready\n");
     std::fflush(stdout);

@@ -49,12 +49,6 @@ VapixOptions options_of(const SimCamera& cam) {
   return o;
 }
 
-// The previous query=position answer of each device, for the stale-position quirk. Kept here
-// rather than in SimDevice so the personality stays in this file; a device's first answer is
-// always fresh, so an entry left by a destroyed device at the same address is never served.
-std::mutex g_last_mutex;
-std::map<const void*, std::string> g_last_position;
-
 HttpResponse text(int status, std::string body) {
   return {status, "text/plain", {}, std::move(body)};
 }
@@ -330,14 +324,10 @@ Delivery SimDevice::vapix(const HttpRequest& request, const Faults& faults) {
     const double t = now_();
     const std::uint64_t k = position_queries_++;
     const bool moving = motion_.pan_tilt_moving(t) || motion_.zoom_moving(t);
-    {
-      std::lock_guard last_lock(g_last_mutex);
-      auto last = g_last_position.find(this);
-      if (opt.stale_polls > 0 && moving && k > 0 && last != g_last_position.end() &&
-          k % static_cast<std::uint64_t>(opt.stale_polls + 2) >= 2) {
-        d.response = text(200, last->second);
-        return d;
-      }
+    if (opt.stale_polls > 0 && moving && k > 0 && !last_position_answer_.empty() &&
+        k % static_cast<std::uint64_t>(opt.stale_polls + 2) >= 2) {
+      d.response = text(200, last_position_answer_);
+      return d;
     }
     auto p = motion_.position(t);
     if (faults.stuck_moving && k % 2 == 1) {
@@ -357,10 +347,7 @@ Delivery SimDevice::vapix(const HttpRequest& request, const Faults& faults) {
       body += "zoom=" + std::to_string(static_cast<long>(z)) + "\n";
     }
     body += "autofocus=on\n";
-    {
-      std::lock_guard last_lock(g_last_mutex);
-      g_last_position[this] = body;
-    }
+    last_position_answer_ = body;
     d.response = text(200, body);
     return d;
   }

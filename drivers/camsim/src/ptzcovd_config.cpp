@@ -41,6 +41,22 @@ std::optional<std::pair<double, double>> gaussian_at(const json& density,
   return std::nullopt;
 }
 
+// What the daemon is told of a camera's calibration: all of it over ONVIF, whose generic spaces
+// say nothing about angles; over the vendor interfaces only what the camera does not report
+// (its mount, and for ISAPI, which reports no angle of view, the zoom table).
+json calibration_for(const SimCamera& c) {
+  json full = drivers::calibration_to_json(c.cal);
+  switch (c.protocol) {
+    case Protocol::kOnvif:
+      return full;
+    case Protocol::kVapix:
+      return {{"mount", full["mount"]}};
+    case Protocol::kIsapi:
+      return {{"mount", full["mount"]}, {"zoom", full["zoom"]}};
+  }
+  return full;
+}
+
 }  // namespace
 
 json tags_section(const Scene& scene) {
@@ -88,15 +104,16 @@ json ptzcovd_config(const Scene& scene, const std::string& host, int port_base,
     if (!served.empty() && std::find(served.begin(), served.end(), i) == served.end()) continue;
     const auto& c = scene.cameras[i];
     const auto& p = c.cal.position;
-    cameras.push_back(
-        {{"id", c.id},
-         {"position", {p.x(), p.y(), p.z()}},
-         {"driver", "onvif"},
-         {"url", "http://" + host + ":" + std::to_string(port_base + static_cast<int>(i)) +
-                     "/onvif/device_service"},
-         {"user", c.user},
-         {"password", c.password},
-         {"calibration", drivers::calibration_to_json(c.cal)}});
+    const std::string base =
+        "http://" + host + ":" + std::to_string(port_base + static_cast<int>(i));
+    json entry = {{"id", c.id},
+                  {"position", {p.x(), p.y(), p.z()}},
+                  {"driver", to_string(c.protocol)},
+                  {"url", c.protocol == Protocol::kOnvif ? base + "/onvif/device_service" : base},
+                  {"user", c.user},
+                  {"password", c.password},
+                  {"calibration", calibration_for(c)}};
+    cameras.push_back(std::move(entry));
   }
   json config = {{"environment", scene.environment},
                  {"model", scene.model},

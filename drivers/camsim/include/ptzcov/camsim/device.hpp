@@ -59,10 +59,11 @@ class SimDevice {
   SimClock now_;
   Authenticator auth_;
   std::shared_ptr<TagSet> tags_;
-  mutable std::mutex mutex_;  // guards motion_, faults_ and position_queries_
+  mutable std::mutex mutex_;  // guards motion_, faults_ and the personalities' memory below
   drivers::Motion motion_;
   Faults faults_;
   std::uint64_t position_queries_ = 0;  // for the personalities' stale-position quirks
+  std::string last_position_answer_;    // VAPIX: the previous query=position body
 };
 
 }  // namespace ptzcov::camsim

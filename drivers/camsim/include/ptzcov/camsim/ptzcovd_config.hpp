@@ -6,6 +6,8 @@
 //                 "url": "http://127.0.0.1:8081/onvif/device_service",
 //                 "user": "admin", "password": "...",
 //                 "calibration": {mount, pan, tilt, zoom}}],  (calibration_json.hpp)
+//   A camera of protocol "vapix" or "isapi" gets that driver, its base address as "url", and
+//   only the calibration the camera does not report itself (the mount; for ISAPI the zoom too).
 //    "tags": {...}}                                            (only for a scene with tags)
 //
 // A scene with tags is the paper's experiment: the daemon has to find the tags itself, so the
