@@ -94,3 +94,46 @@ TEST(CalibrationFit, ClampKeepsMovesInsideAndDropsAxesThatCannotMove) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stepped device (ISAPI: whole tenths of a degree, the zoom ratio in tenths): targets land on
+// its grid, inside the overlap, and reachable() is where a move really takes the camera.
+TEST(CalibrationFit, ASteppedAxisGetsTargetsOnItsGridInsideTheOverlap) {
+  const Calibration cal = calibration_from_json(nlohmann::json::parse(R"({
+    "mount": {"yaw_deg": 0},
+    "pan": {"native": [0, 3600], "angle_deg": [0, -360]},
+    "tilt": {"native": [0.5, 899.5], "angle_deg": [-0.05, -89.95]},
+    "zoom": {"table": [[10, 14], [120, 1.25]]}})"),
+                                                {0, 0, 3}, "calibration");
+  PtzRanges r = advertised({0, 3600}, {-50, 900}, {10, 120});
+  r.pan.step = r.tilt.step = r.zoom.step = 1.0;
+  const auto fit = fit_calibration(cal, r);
+  // The calibrated tilt 0.5..899.5 rounds inward to the grid.
+  EXPECT_EQ(fit.tilt.min, 1.0);
+  EXPECT_EQ(fit.tilt.max, 899.0);
+  const MoveRequest m = fit.clamp({1234.56, 899.4, 57.5});
+  EXPECT_EQ(*m.pan, 1235.0);
+  EXPECT_EQ(*m.tilt, 899.0);
+  EXPECT_EQ(*m.zoom, 58.0);
+  const NativePose p = fit.reachable({3599.7, 0.2, 10.4});
+  EXPECT_EQ(p.pan, 3600.0);
+  EXPECT_EQ(p.tilt, 1.0);
+  EXPECT_EQ(p.zoom, 10.0);
+  // A continuous axis is only clamped.
+  PtzRanges smooth = advertised({0, 3600}, {-50, 900}, {10, 120});
+  EXPECT_EQ(fit_calibration(cal, smooth).reachable({1234.56, 3.25, 57.5}).pan, 1234.56);
+}
+
+// An axis the camera does not advertise keeps the pose's value: reachable() says where the
+// camera stays, not where it was asked to go.
+TEST(CalibrationFit, ReachableLeavesAnAxisTheCameraCannotMoveAsItIs) {
+  const Calibration cal = demo();
+  const auto fit = fit_calibration(cal, advertised({}, {}, {0, 1}));
+  const NativePose p = fit.reachable({0.3, -0.2, 1.7});
+  EXPECT_EQ(p.pan, 0.3);
+  EXPECT_EQ(p.tilt, -0.2);
+  EXPECT_EQ(p.zoom, 1.0);
+}
+
+}  // namespace
