@@ -17,3 +17,10 @@ add_executable(camsim_cli_tests cli_test.cpp http_client.cpp)
 target_link_libraries(camsim_cli_tests PRIVATE ptzcov_flags ptzcov_camsim ptzcov_daemon GTest::gtest_main)
 ptzcov_test_paths(camsim_cli_tests PROGRAMS ptzcov SOURCES cli_test.cpp)
 ptzcov_discover_tests(camsim_cli_tests INTEGRATION)
+
+# `ptzcov probe` with each driver against the real process serving the mixed scene.
+add_executable(probe_tests probe_test.cpp)
+target_link_libraries(probe_tests PRIVATE ptzcov_flags ptzcov_test_support nlohmann_json::nlohmann_json
+                                          GTest::gtest_main)
+ptzcov_test_paths(probe_tests PROGRAMS ptzcov SOURCES probe_test.cpp)
+ptzcov_discover_tests(probe_tests PREFIX camsim.probe INTEGRATION)
