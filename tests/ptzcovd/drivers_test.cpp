@@ -66,7 +66,7 @@ TEST(PtzcovdDrivers, AMixedNetworkRestsWhereItsAllOnvifTwinDoes) {
   for (std::size_t i = 0; i < 3; ++i) {
     const json& m = mixed["cameras"][i];
     const json& o = onvif["cameras"][i];
-    ASSERT_EQ(m["online"], true) << m.dump();
+    ASSERT_EQ(m["status"], "online") << m.dump();
     worst_direction =
         std::max(worst_direction, degrees_between(vec(m["direction"]), vec(o["direction"])));
     worst_alpha = std::max(worst_alpha, std::abs(m["half_angle_deg"].get<double>() -
@@ -77,9 +77,14 @@ TEST(PtzcovdDrivers, AMixedNetworkRestsWhereItsAllOnvifTwinDoes) {
   EXPECT_LT(worst_direction, 0.5);
   EXPECT_LT(worst_alpha, 0.5);
   EXPECT_NEAR(mixed["H"].get<double>(), onvif["H"].get<double>(), 2e-3 * onvif["H"].get<double>());
-  std::printf("mixed vs all-ONVIF at rest: directions within %.4f deg, half angles within %.4f "
-              "deg, H %.6g vs %.6g\n",
-              worst_direction, worst_alpha, mixed["H"].get<double>(), onvif["H"].get<double>());
+  // Both really moved: the demo room's cameras start far from rest.
+  EXPECT_GE(mixed["iteration"].get<int>(), 3);
+  EXPECT_GE(onvif["iteration"].get<int>(), 3);
+  std::printf(
+      "mixed vs all-ONVIF at rest (iterations %d, %d): directions within %.4f deg, half "
+      "angles within %.4f deg, H %.6g vs %.6g\n",
+      mixed["iteration"].get<int>(), onvif["iteration"].get<int>(), worst_direction, worst_alpha,
+      mixed["H"].get<double>(), onvif["H"].get<double>());
 }
 
 TEST(PtzcovdDrivers, AVendorCameraThatGoesSilentIsMarkedOfflineAndRejoins) {
@@ -90,7 +95,7 @@ TEST(PtzcovdDrivers, AVendorCameraThatGoesSilentIsMarkedOfflineAndRejoins) {
   test::DaemonProcess daemon(dir);
   ASSERT_TRUE(daemon.ready()) << daemon.process().output();
   const auto online = [](const json& s, std::size_t i) {
-    return s["cameras"][i].value("online", false);
+    return s["cameras"][i]["status"] == "online";
   };
   ASSERT_TRUE(test::wait_for_state(
       daemon.port(), [&](const json& s) { return online(s, 1) && online(s, 2); }, 30s));
@@ -98,8 +103,7 @@ TEST(PtzcovdDrivers, AVendorCameraThatGoesSilentIsMarkedOfflineAndRejoins) {
     const int port = sim.port_base() + i;
     ASSERT_EQ(test::http(port, "POST", "/camsim/fault", R"({"silent": true})").status, 200);
     const auto off = test::wait_for_state(
-        daemon.port(), [&](const json& s) { return !online(s, static_cast<std::size_t>(i)); },
-        20s);
+        daemon.port(), [&](const json& s) { return !online(s, static_cast<std::size_t>(i)); }, 20s);
     ASSERT_TRUE(off) << "camera " << i << " never went offline";
     EXPECT_EQ((*off)["cameras"][i]["last_error"].get<std::string>().rfind("timeout", 0), 0u)
         << (*off)["cameras"][i].dump();
