@@ -15,6 +15,7 @@
 
 using namespace ptzcov;
 using namespace ptzcov::onvif;
+using namespace ptzcov::http;
 using namespace std::chrono_literals;
 using drivers::StatusCode;
 using test::ServerReply;

@@ -23,6 +23,7 @@ extern char** environ;
 
 using namespace ptzcov;
 using namespace ptzcov::onvif;
+using namespace ptzcov::http;
 using namespace std::chrono_literals;
 using drivers::StatusCode;
 

@@ -5,7 +5,7 @@
 #include "test_server.hpp"
 
 using namespace ptzcov;
-using namespace ptzcov::onvif;
+using namespace ptzcov::http;
 using namespace std::chrono_literals;
 using test::ServerReply;
 using test::TestServer;

@@ -9,6 +9,7 @@
 
 using namespace ptzcov;
 using namespace ptzcov::onvif;
+using namespace ptzcov::http;
 
 namespace {
 

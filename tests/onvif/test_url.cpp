@@ -1,9 +1,9 @@
-// URL parsing and rebasing of advertised addresses.
+// URL parsing and rebasing of advertised addresses (ptzcov_http, used by every driver).
 #include <gtest/gtest.h>
 
 #include "ptzcov/http/url.hpp"
 
-using namespace ptzcov::onvif;
+using namespace ptzcov::http;
 
 TEST(Url, ParsesHostPortAndTarget) {
   std::string error;
