@@ -7,31 +7,19 @@ namespace ptzcov::http {
 using drivers::Status;
 using drivers::StatusCode;
 
-namespace {
-
-Status make(StatusCode code, std::string message, int http_status = 0) {
-  Status s;
-  s.code = code;
-  s.message = std::move(message);
-  s.http_status = http_status;
-  return s;
-}
-
-}  // namespace
-
 Status transport_status(const HttpResult& r, std::string_view what) {
   const std::string msg = std::string(what) + ": " + r.message;
   switch (r.error) {
     case HttpError::kTimeout:
-      return make(StatusCode::kTimeout, msg);
+      return Status::Failure(StatusCode::kTimeout, msg);
     case HttpError::kConnect:
-      return make(StatusCode::kUnreachable, msg);
+      return Status::Failure(StatusCode::kUnreachable, msg);
     case HttpError::kProtocol:
     case HttpError::kTooLarge:
     case HttpError::kNone:
       break;
   }
-  return make(StatusCode::kBadResponse, msg);
+  return Status::Failure(StatusCode::kBadResponse, msg);
 }
 
 std::string describe_body(std::string_view body) {

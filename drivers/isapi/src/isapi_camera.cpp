@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "ptzcov/drivers/move_check.hpp"
+#include "ptzcov/http/jpeg_reply.hpp"
 #include "ptzcov/soap/xml.hpp"
 
 namespace ptzcov::isapi {
@@ -17,19 +18,6 @@ namespace {
 constexpr double kRadPerTenth = std::numbers::pi / 1800.0;
 constexpr const char* kXmlType = "application/xml; charset=UTF-8";
 constexpr const char* kNs = "http://www.hikvision.com/ver20/XMLSchema";
-
-Status make(StatusCode code, std::string message, int http_status = 0) {
-  Status s;
-  s.code = code;
-  s.message = std::move(message);
-  s.http_status = http_status;
-  return s;
-}
-
-bool is_image_type(std::string_view type) {
-  type = soap::trim(type.substr(0, type.find(';')));
-  return type.size() > 6 && soap::iequals(type.substr(0, 6), "image/");
-}
 
 // The shorter way round between two azimuths, in tenths.
 double azimuth_distance(double a, double b) {
@@ -59,10 +47,10 @@ Status status_from(const ResponseStatus& rs, std::string_view what, int http_sta
              rs.status_code == 5 || rs.status_code == 6) {
     code = StatusCode::kInvalidArgument;
   }
-  Status s = make(code,
-                  std::string(what) + ": camera answered " + rs.describe() +
-                      (http_status ? " with HTTP " + std::to_string(http_status) : ""),
-                  http_status);
+  Status s = Status::Failure(code,
+                             std::string(what) + ": camera answered " + rs.describe() +
+                                 (http_status ? " with HTTP " + std::to_string(http_status) : ""),
+                             http_status);
   s.fault_code = std::to_string(rs.status_code);
   s.fault_subcode = sub;
   return s;
@@ -94,7 +82,7 @@ Status IsapiCamera::fail(std::string step, Status s) {
 }
 
 Status IsapiCamera::bad(std::string_view what, const std::string& error) const {
-  Status s = make(StatusCode::kBadResponse, std::string(what) + ": " + error);
+  Status s = Status::Failure(StatusCode::kBadResponse, std::string(what) + ": " + error);
   client_.log(LogLevel::kWarning, s.message);
   return s;
 }
@@ -138,12 +126,14 @@ Status IsapiCamera::connect(drivers::Deadline deadline) {
   last_.reset();
   target_.reset();
   if (base_.host.empty()) {
-    return fail("configuration", make(StatusCode::kInvalidArgument, "ISAPI url: " + url_error_));
+    return fail("configuration",
+                Status::Failure(StatusCode::kInvalidArgument, "ISAPI url: " + url_error_));
   }
   if (config_.channel < 1) {
-    return fail("configuration",
-                make(StatusCode::kInvalidArgument,
-                     "ISAPI channel " + std::to_string(config_.channel) + " must be >= 1"));
+    return fail(
+        "configuration",
+        Status::Failure(StatusCode::kInvalidArgument,
+                        "ISAPI channel " + std::to_string(config_.channel) + " must be >= 1"));
   }
   http::HttpResponse r;
   std::string error;
@@ -177,9 +167,9 @@ Status IsapiCamera::connect(drivers::Deadline deadline) {
   if (ranges_.zoom.present()) ranges_.zoom_space = "isapi:AbsoluteHigh absoluteZoom (ratio x 10)";
   if (!ranges_.pan.present() && !ranges_.tilt.present() && !ranges_.zoom.present()) {
     return fail("capabilities",
-                make(StatusCode::kUnsupported,
-                     "PTZ capabilities: channel " + std::to_string(config_.channel) +
-                         " advertises no absolute position space (not a PTZ channel?)"));
+                Status::Failure(StatusCode::kUnsupported,
+                                "PTZ capabilities: channel " + std::to_string(config_.channel) +
+                                    " advertises no absolute position space (not a PTZ channel?)"));
   }
   snapshot_uri_ =
       path("/ISAPI/Streaming/channels/" + std::to_string(config_.channel) + "01/picture")
@@ -198,7 +188,7 @@ Status IsapiCamera::connect(drivers::Deadline deadline) {
 
 Status IsapiCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
   if (ranges_.pan_tilt_space.empty() && ranges_.zoom_space.empty()) {
-    return make(StatusCode::kUnsupported, "PTZ status: not connected");
+    return Status::Failure(StatusCode::kUnsupported, "PTZ status: not connected");
   }
   http::HttpResponse r;
   Status s = request("PTZ status", "GET", ptz_ + "/status", "", r, deadline);
@@ -240,7 +230,7 @@ Status IsapiCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
 
 Status IsapiCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline deadline) {
   if (ranges_.pan_tilt_space.empty() && ranges_.zoom_space.empty()) {
-    return make(StatusCode::kUnsupported, "absolute_move: not connected");
+    return Status::Failure(StatusCode::kUnsupported, "absolute_move: not connected");
   }
   if (Status s = drivers::check_move(move, ranges_, "absolute_move"); !s.ok()) return s;
   if (!move.pan && !move.tilt && !move.zoom) return Status::Ok();
@@ -273,7 +263,7 @@ Status IsapiCamera::absolute_move(const drivers::MoveRequest& move, drivers::Dea
 
 Status IsapiCamera::stop(drivers::Deadline deadline) {
   if (ranges_.pan_tilt_space.empty() && ranges_.zoom_space.empty()) {
-    return make(StatusCode::kUnsupported, "stop: not connected");
+    return Status::Failure(StatusCode::kUnsupported, "stop: not connected");
   }
   target_.reset();
   return put("stop", ptz_ + "/continuous",
@@ -284,24 +274,15 @@ Status IsapiCamera::stop(drivers::Deadline deadline) {
 }
 
 Status IsapiCamera::snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) {
-  if (snapshot_uri_.empty()) return make(StatusCode::kUnsupported, "snapshot: not connected");
+  if (snapshot_uri_.empty())
+    return Status::Failure(StatusCode::kUnsupported, "snapshot: not connected");
   http::HttpResponse r;
   Status s = request("snapshot", "GET",
                      "/ISAPI/Streaming/channels/" + std::to_string(config_.channel) + "01/picture",
                      "", r, deadline);
   if (!s.ok()) return s;
-  const auto& b = r.body;
-  const std::string type = r.header("Content-Type");
-  const std::string labelled = type.empty() ? "no Content-Type" : "Content-Type " + type;
-  if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF ||
-      static_cast<unsigned char>(b[1]) != 0xD8 || static_cast<unsigned char>(b[2]) != 0xFF) {
-    return bad("snapshot", "body of " + std::to_string(b.size()) + " bytes (" + labelled +
-                               ") is not a JPEG (no FF D8 FF magic)");
-  }
-  if (!type.empty() && !is_image_type(type)) {
-    return bad("snapshot", labelled + " is not an image type");
-  }
-  jpeg.assign(b.begin(), b.end());
+  if (const std::string why = http::jpeg_problem(r); !why.empty()) return bad("snapshot", why);
+  jpeg.assign(r.body.begin(), r.body.end());
   return Status::Ok();
 }
 

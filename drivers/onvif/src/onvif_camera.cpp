@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ptzcov/drivers/move_check.hpp"
+#include "ptzcov/http/jpeg_reply.hpp"
 #include "ptzcov/onvif/requests.hpp"
 #include "ptzcov/soap/wsse.hpp"
 #include "ptzcov/soap/xml.hpp"
@@ -20,20 +21,6 @@ constexpr std::string_view kPtzAct = "http://www.onvif.org/ver20/ptz/wsdl/";
 
 std::string act(std::string_view base, std::string_view op) {
   return std::string(base) + std::string(op);
-}
-
-Status make(StatusCode code, std::string message) {
-  Status s;
-  s.code = code;
-  s.message = std::move(message);
-  return s;
-}
-
-// An image/* media type, parameters ignored ("image/jpeg; charset=binary"); names are
-// case-insensitive (RFC 9110 8.3.1).
-bool is_image_type(std::string_view type) {
-  type = soap::trim(type.substr(0, type.find(';')));
-  return type.size() > 6 && soap::iequals(type.substr(0, 6), "image/");
 }
 
 }  // namespace
@@ -57,7 +44,7 @@ Status OnvifCamera::call(const Url& url, std::string_view action, const std::str
 
 Status OnvifCamera::parsed(bool ok, std::string_view op, const std::string& error) {
   if (ok) return Status::Ok();
-  Status s = make(StatusCode::kBadResponse, std::string(op) + ": " + error);
+  Status s = Status::Failure(StatusCode::kBadResponse, std::string(op) + ": " + error);
   soap_.log(LogLevel::kWarning, s.message);
   return s;
 }
@@ -81,7 +68,8 @@ Status OnvifCamera::connect(drivers::Deadline deadline) {
   connected_ = false;
   failed_step_.clear();
   if (device_url_.host.empty()) {
-    return fail("configuration", make(StatusCode::kInvalidArgument, "device URL: " + url_error_));
+    return fail("configuration",
+                Status::Failure(StatusCode::kInvalidArgument, "device URL: " + url_error_));
   }
   soap::SoapMessage m;
   std::string error;
@@ -147,8 +135,9 @@ Status OnvifCamera::connect(drivers::Deadline deadline) {
   if (!s.ok()) return fail("GetProfiles", s);
   const Profile* chosen = pick_profile(profiles_, config_.profile_token);
   if (chosen == nullptr && !config_.profile_token.empty()) {
-    return fail("GetProfiles", make(StatusCode::kInvalidArgument,
-                                    "profile '" + config_.profile_token + "' does not exist"));
+    return fail("GetProfiles",
+                Status::Failure(StatusCode::kInvalidArgument,
+                                "profile '" + config_.profile_token + "' does not exist"));
   }
   profile_ = chosen ? *chosen : (profiles_.empty() ? Profile{} : profiles_.front());
 
@@ -169,8 +158,8 @@ Status OnvifCamera::connect(drivers::Deadline deadline) {
   // 6. PTZ ranges, as advertised (0..1 and degrees are both common in the field).
   ranges_ = {};
   if (!profile_.ptz || ptz_url_.host.empty()) {
-    return fail("GetProfiles",
-                make(StatusCode::kUnsupported, ptz_url_.host.empty()
+    return fail("GetProfiles", Status::Failure(StatusCode::kUnsupported,
+                                               ptz_url_.host.empty()
                                                    ? "camera advertises no PTZ service"
                                                    : "no media profile has a PTZ configuration"));
   }
@@ -181,8 +170,9 @@ Status OnvifCamera::connect(drivers::Deadline deadline) {
              "GetConfigurationOptions", error);
   if (!s.ok()) return fail("GetConfigurationOptions", s);
   if (!ranges_.pan.present() && !ranges_.tilt.present() && !ranges_.zoom.present()) {
-    return fail("GetConfigurationOptions",
-                make(StatusCode::kUnsupported, "PTZ configuration has no absolute axis"));
+    return fail(
+        "GetConfigurationOptions",
+        Status::Failure(StatusCode::kUnsupported, "PTZ configuration has no absolute axis"));
   }
 
   // 7. One status read proves the PTZ service answers for this profile.
@@ -198,7 +188,7 @@ Status OnvifCamera::connect(drivers::Deadline deadline) {
 
 Status OnvifCamera::require_ptz() const {
   if (profile_.ptz && !ptz_url_.host.empty()) return Status::Ok();
-  return make(StatusCode::kUnsupported, "not connected to a PTZ profile");
+  return Status::Failure(StatusCode::kUnsupported, "not connected to a PTZ profile");
 }
 
 Status OnvifCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
@@ -240,33 +230,20 @@ Status OnvifCamera::stop(drivers::Deadline deadline) {
 
 Status OnvifCamera::snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) {
   if (snapshot_uri_.empty()) {
-    return make(StatusCode::kUnsupported, "snapshot: the camera gave no snapshot URI");
+    return Status::Failure(StatusCode::kUnsupported, "snapshot: the camera gave no snapshot URI");
   }
   std::string error;
   const auto url = parse_url(snapshot_uri_, error);
-  if (!url) return make(StatusCode::kBadResponse, "snapshot URI: " + error);
+  if (!url) return Status::Failure(StatusCode::kBadResponse, "snapshot URI: " + error);
   HttpResponse r;
   Status s = soap_.get(*url, r, deadline);
   if (!s.ok()) return s;
-  const auto& b = r.body;
-  const std::string type = r.header("Content-Type");
-  const std::string labelled = type.empty() ? "no Content-Type" : "Content-Type " + type;
-  if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF ||
-      static_cast<unsigned char>(b[1]) != 0xD8 || static_cast<unsigned char>(b[2]) != 0xFF) {
-    s = make(StatusCode::kBadResponse, "snapshot: body of " + std::to_string(b.size()) +
-                                           " bytes (" + labelled +
-                                           ") is not a JPEG (no FF D8 FF magic)");
+  if (const std::string why = http::jpeg_problem(r); !why.empty()) {
+    s = Status::Failure(StatusCode::kBadResponse, "snapshot: " + why);
     soap_.log(LogLevel::kWarning, s.message);
     return s;
   }
-  // JPEG bytes labelled as something else are a misbehaving server, not a snapshot to trust. A
-  // missing Content-Type is let through: the magic is all there is to go by.
-  if (!type.empty() && !is_image_type(type)) {
-    s = make(StatusCode::kBadResponse, "snapshot: " + labelled + " is not an image type");
-    soap_.log(LogLevel::kWarning, s.message);
-    return s;
-  }
-  jpeg.assign(b.begin(), b.end());
+  jpeg.assign(r.body.begin(), r.body.end());
   return Status::Ok();
 }
 

@@ -10,14 +10,6 @@ using drivers::StatusCode;
 
 namespace {
 
-Status make(StatusCode code, std::string message, int http_status = 0) {
-  Status s;
-  s.code = code;
-  s.message = std::move(message);
-  s.http_status = http_status;
-  return s;
-}
-
 bool is_auth_fault(const soap::SoapFault& f) {
   const std::string_view sub = soap::local_part(f.subcode);
   return sub == "NotAuthorized" || sub == "FailedAuthentication" || sub == "InvalidSecurity" ||
@@ -205,14 +197,15 @@ Status SoapClient::get(const Url& url, HttpResponse& out, drivers::Deadline dead
   }
   out = std::move(r.response);
   if (out.status == 401) {
-    Status s = make(StatusCode::kAuthFailed,
-                    "snapshot GET: HTTP 401" + (refused.empty() ? "" : " (" + refused + ")"), 401);
+    Status s = Status::Failure(
+        StatusCode::kAuthFailed,
+        "snapshot GET: HTTP 401" + (refused.empty() ? "" : " (" + refused + ")"), 401);
     log(LogLevel::kWarning, s.message);
     return s;
   }
   if (out.status < 200 || out.status > 299) {
-    Status s = make(StatusCode::kHttpError, "snapshot GET: HTTP " + std::to_string(out.status),
-                    out.status);
+    Status s = Status::Failure(StatusCode::kHttpError,
+                               "snapshot GET: HTTP " + std::to_string(out.status), out.status);
     log(LogLevel::kWarning, s.message);
     return s;
   }

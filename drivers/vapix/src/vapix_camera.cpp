@@ -2,13 +2,13 @@
 #include "ptzcov/vapix/vapix_camera.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <numbers>
 
 #include "ptzcov/drivers/move_check.hpp"
 #include "ptzcov/drivers/settle.hpp"
+#include "ptzcov/http/jpeg_reply.hpp"
 
 namespace ptzcov::vapix {
 using drivers::Status;
@@ -20,32 +20,7 @@ namespace {
 constexpr double kRad = std::numbers::pi / 180.0;
 constexpr const char* kParamGroups = "root.Brand,root.Properties,root.PTZ";
 
-Status make(StatusCode code, std::string message, int http_status = 0) {
-  Status s;
-  s.code = code;
-  s.message = std::move(message);
-  s.http_status = http_status;
-  return s;
-}
-
-// Case-insensitive ASCII prefix test.
-bool istarts_with(std::string_view s, std::string_view prefix) {
-  if (s.size() < prefix.size()) return false;
-  for (std::size_t i = 0; i < prefix.size(); ++i) {
-    const auto a = static_cast<unsigned char>(s[i]), b = static_cast<unsigned char>(prefix[i]);
-    if (std::tolower(a) != std::tolower(b)) return false;
-  }
-  return true;
-}
-
 // An image/* media type, parameters ignored, as the ONVIF driver checks it.
-bool is_image_type(std::string_view type) {
-  type = type.substr(0, type.find(';'));
-  while (!type.empty() && type.front() == ' ') type.remove_prefix(1);
-  while (!type.empty() && type.back() == ' ') type.remove_suffix(1);
-  return type.size() > 6 && istarts_with(type, "image/");
-}
-
 // Fixed notation, no exponent (VAPIX parses plain decimals), trailing zeros dropped.
 std::string decimal(double x, int precision) {
   char buf[64];
@@ -88,8 +63,9 @@ Status VapixCamera::get_text(std::string_view what, const std::string& target,
   Status s = client_.get(what, url, out, deadline);
   if (!s.ok()) return s;
   if (auto e = error_body(out.body)) {
-    s = make(StatusCode::kBadResponse,
-             std::string(what) + ": the camera answered \"Error: " + *e + "\"", out.status);
+    s = Status::Failure(StatusCode::kBadResponse,
+                        std::string(what) + ": the camera answered \"Error: " + *e + "\"",
+                        out.status);
     client_.log(LogLevel::kWarning, s.message);
   }
   return s;
@@ -126,7 +102,7 @@ Status VapixCamera::list_params(drivers::Deadline deadline) {
     return s;
   }
   if (!parse_ptz_params(body, config_.camera, params_, error)) {
-    s = make(StatusCode::kBadResponse, "param.cgi: " + error, 200);
+    s = Status::Failure(StatusCode::kBadResponse, "param.cgi: " + error, 200);
     client_.log(LogLevel::kWarning, s.message);
     return s;
   }
@@ -139,11 +115,12 @@ Status VapixCamera::connect(drivers::Deadline deadline) {
   last_pose_.reset();
   target_.reset();
   if (base_.host.empty()) {
-    return fail("configuration", make(StatusCode::kInvalidArgument, "VAPIX URL: " + url_error_));
+    return fail("configuration",
+                Status::Failure(StatusCode::kInvalidArgument, "VAPIX URL: " + url_error_));
   }
   if (config_.camera < 1) {
     return fail("configuration",
-                make(StatusCode::kInvalidArgument, "VAPIX camera index must be >= 1"));
+                Status::Failure(StatusCode::kInvalidArgument, "VAPIX camera index must be >= 1"));
   }
   params_ = {};
   ranges_ = {};
@@ -155,10 +132,11 @@ Status VapixCamera::connect(drivers::Deadline deadline) {
   ranges_.pan_tilt_space = "vapix:degrees";
   ranges_.zoom_space = "vapix:zoom-1-9999";
   if (!ranges_.pan.present() && !ranges_.tilt.present() && !ranges_.zoom.present()) {
-    return fail("param.cgi", make(StatusCode::kUnsupported,
-                                  "param.cgi: camera " + std::to_string(config_.camera) +
-                                      " moves no axis absolutely (no root.PTZ.Support.S" +
-                                      std::to_string(config_.camera) + ".Absolute*=true)"));
+    return fail("param.cgi",
+                Status::Failure(StatusCode::kUnsupported,
+                                "param.cgi: camera " + std::to_string(config_.camera) +
+                                    " moves no axis absolutely (no root.PTZ.Support.S" +
+                                    std::to_string(config_.camera) + ".Absolute*=true)"));
   }
   http::Url snap = base_;
   snap.target = "/axis-cgi/jpg/image.cgi?camera=" + std::to_string(config_.camera);
@@ -181,14 +159,14 @@ Status VapixCamera::query_position(drivers::NativePose& pose, drivers::Deadline 
   Position p;
   std::string error;
   if (!parse_position(r.body, p, error) || !position_in_ranges(p, ranges_, pose, error)) {
-    s = make(StatusCode::kBadResponse, "query=position: " + error, r.status);
+    s = Status::Failure(StatusCode::kBadResponse, "query=position: " + error, r.status);
     client_.log(LogLevel::kWarning, s.message);
   }
   return s;
 }
 
 Status VapixCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
-  if (!connected_) return make(StatusCode::kUnsupported, "read: not connected");
+  if (!connected_) return Status::Failure(StatusCode::kUnsupported, "read: not connected");
   drivers::NativePose pose;
   if (Status s = query_position(pose, deadline); !s.ok()) return s;
   const auto now = drivers::Clock::now();
@@ -220,7 +198,7 @@ Status VapixCamera::read(drivers::PtzReading& out, drivers::Deadline deadline) {
 }
 
 Status VapixCamera::absolute_move(const drivers::MoveRequest& move, drivers::Deadline deadline) {
-  if (!connected_) return make(StatusCode::kUnsupported, "absolute_move: not connected");
+  if (!connected_) return Status::Failure(StatusCode::kUnsupported, "absolute_move: not connected");
   if (Status s = drivers::check_move(move, ranges_, "absolute_move"); !s.ok()) return s;
   std::string query;
   drivers::MoveRequest sent;
@@ -245,13 +223,14 @@ Status VapixCamera::absolute_move(const drivers::MoveRequest& move, drivers::Dea
   Status s = client_.get("absolute_move", url, r, deadline);
   if (!s.ok()) return s;
   if (auto e = error_body(r.body)) {
-    s = make(StatusCode::kInvalidArgument,
-             "absolute_move: the camera answered \"Error: " + *e + "\"", r.status);
+    s = Status::Failure(StatusCode::kInvalidArgument,
+                        "absolute_move: the camera answered \"Error: " + *e + "\"", r.status);
     client_.log(LogLevel::kWarning, s.message);
     return s;
   }
   if (r.status == 200 && !r.body.empty() && http::describe_body(r.body) == "an HTML page") {
-    s = make(StatusCode::kBadResponse, "absolute_move: HTTP 200 with an HTML page", r.status);
+    s = Status::Failure(StatusCode::kBadResponse, "absolute_move: HTTP 200 with an HTML page",
+                        r.status);
     client_.log(LogLevel::kWarning, s.message);
     return s;
   }
@@ -261,14 +240,15 @@ Status VapixCamera::absolute_move(const drivers::MoveRequest& move, drivers::Dea
 }
 
 Status VapixCamera::stop(drivers::Deadline deadline) {
-  if (!connected_) return make(StatusCode::kUnsupported, "stop: not connected");
+  if (!connected_) return Status::Failure(StatusCode::kUnsupported, "stop: not connected");
   http::HttpResponse r;
   http::Url url = base_;
   url.target = ptz_target("move=stop");
   Status s = client_.get("stop", url, r, deadline);
   if (!s.ok()) return s;
   if (auto e = error_body(r.body)) {
-    s = make(StatusCode::kBadResponse, "stop: the camera answered \"Error: " + *e + "\"", r.status);
+    s = Status::Failure(StatusCode::kBadResponse, "stop: the camera answered \"Error: " + *e + "\"",
+                        r.status);
     client_.log(LogLevel::kWarning, s.message);
     return s;
   }
@@ -277,30 +257,19 @@ Status VapixCamera::stop(drivers::Deadline deadline) {
 }
 
 Status VapixCamera::snapshot(std::vector<std::uint8_t>& jpeg, drivers::Deadline deadline) {
-  if (snapshot_uri_.empty()) return make(StatusCode::kUnsupported, "snapshot: not connected");
+  if (snapshot_uri_.empty())
+    return Status::Failure(StatusCode::kUnsupported, "snapshot: not connected");
   http::Url url = base_;
   url.target = "/axis-cgi/jpg/image.cgi?camera=" + std::to_string(config_.camera);
   http::HttpResponse r;
   Status s = client_.get("snapshot", url, r, deadline);
   if (!s.ok()) return s;
-  const auto& b = r.body;
-  const std::string type = r.header("Content-Type");
-  const std::string labelled = type.empty() ? "no Content-Type" : "Content-Type " + type;
-  if (b.size() < 3 || static_cast<unsigned char>(b[0]) != 0xFF ||
-      static_cast<unsigned char>(b[1]) != 0xD8 || static_cast<unsigned char>(b[2]) != 0xFF) {
-    s = make(StatusCode::kBadResponse,
-             "snapshot: " + http::describe_body(b) + " (" + labelled +
-                 ") is not a JPEG (no FF D8 FF magic)",
-             r.status);
+  if (const std::string why = http::jpeg_problem(r); !why.empty()) {
+    s = Status::Failure(StatusCode::kBadResponse, "snapshot: " + why, r.status);
     client_.log(LogLevel::kWarning, s.message);
     return s;
   }
-  if (!type.empty() && !is_image_type(type)) {
-    s = make(StatusCode::kBadResponse, "snapshot: " + labelled + " is not an image type", r.status);
-    client_.log(LogLevel::kWarning, s.message);
-    return s;
-  }
-  jpeg.assign(b.begin(), b.end());
+  jpeg.assign(r.body.begin(), r.body.end());
   return Status::Ok();
 }
 

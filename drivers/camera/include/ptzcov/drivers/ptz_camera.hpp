@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ptzcov/drivers/axis_map.hpp"
@@ -38,6 +39,13 @@ struct Status {
 
   bool ok() const noexcept { return code == StatusCode::kOk; }
   static Status Ok() { return {}; }
+  static Status Failure(StatusCode code, std::string message, int http_status = 0) {
+    Status s;
+    s.code = code;
+    s.message = std::move(message);
+    s.http_status = http_status;
+    return s;
+  }
 };
 
 // Native PTZ coordinates exactly as the camera advertises them (generic space or degrees).
