@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ptzcov/daemon/log.hpp"
+#include "ptzcov/drivers/fixed_camera.hpp"
 #include "ptzcov/fake/fake_camera.hpp"
 #include "ptzcov/isapi/isapi_camera.hpp"
 #include "ptzcov/onvif/onvif_camera.hpp"
@@ -39,8 +40,17 @@ http::DigestRequirement digest_of(const CameraConfig& config) {
                                    : http::DigestRequirement::kAny;
 }
 
-http::BasicPolicy basic_of(const CameraConfig& config) {
-  return config.basic_auth ? http::BasicPolicy::kAllow : http::BasicPolicy::kRefuse;
+// What the vendor drivers' configurations share (VapixConfig, IsapiConfig).
+template <class Config>
+Config vendor_config(const CameraConfig& config) {
+  Config c;
+  c.url = config.url;
+  c.username = config.user;
+  c.password = config.password;
+  c.digest = digest_of(config);
+  c.basic = config.basic_auth ? http::BasicPolicy::kAllow : http::BasicPolicy::kRefuse;
+  c.log = sink_for(config);
+  return c;
 }
 
 }  // namespace
@@ -48,27 +58,16 @@ http::BasicPolicy basic_of(const CameraConfig& config) {
 std::unique_ptr<drivers::PtzCamera> make_camera(const CameraConfig& config) {
   if (config.driver == "onvif") return make_onvif_camera(config);
   if (config.driver == "vapix") {
-    vapix::VapixConfig c;
-    c.url = config.url;
-    c.username = config.user;
-    c.password = config.password;
-    c.digest = digest_of(config);
-    c.basic = basic_of(config);
-    c.log = sink_for(config);
+    auto c = vendor_config<vapix::VapixConfig>(config);
     c.camera = config.channel;
     return std::make_unique<vapix::VapixCamera>(std::move(c));
   }
   if (config.driver == "isapi") {
-    isapi::IsapiConfig c;
-    c.url = config.url;
-    c.username = config.user;
-    c.password = config.password;
-    c.digest = digest_of(config);
-    c.basic = basic_of(config);
-    c.log = sink_for(config);
+    auto c = vendor_config<isapi::IsapiConfig>(config);
     c.channel = config.channel;
     return std::make_unique<isapi::IsapiCamera>(std::move(c));
   }
+  if (config.driver == "fixed") return std::make_unique<drivers::FixedCamera>(config.id);
   if (config.driver == "fake") return make_fake_camera(config);
   throw std::invalid_argument("camera " + config.id + ": unknown driver \"" + config.driver + "\"");
 }

@@ -131,39 +131,41 @@ struct Probed {
   std::function<void(json&)> extra;
 };
 
+// What the vendor drivers' configurations share (VapixConfig, IsapiConfig).
+template <class Config>
+Config vendor_config(const Options& o) {
+  Config c;
+  c.url = o.url;
+  c.username = o.user;
+  c.password = o.password;
+  c.digest = o.digest;
+  c.basic = o.basic ? http::BasicPolicy::kAllow : http::BasicPolicy::kRefuse;
+  c.log = o.log;
+  return c;
+}
+
+// VapixCamera and IsapiCamera have the same accessors.
+template <class Camera>
+Probed vendor_probe(std::unique_ptr<Camera> cam) {
+  Probed p;
+  auto* raw = cam.get();
+  p.failed_step = [raw] { return raw->failed_step(); };
+  p.auth = [raw] { return raw->auth_in_use(); };
+  p.snapshot_uri = [raw] { return raw->snapshot_uri(); };
+  p.camera = std::move(cam);
+  return p;
+}
+
 Probed make(const Options& o) {
   Probed p;
-  const http::BasicPolicy basic = o.basic ? http::BasicPolicy::kAllow : http::BasicPolicy::kRefuse;
   if (o.driver == "vapix") {
-    vapix::VapixConfig c;
-    c.url = o.url;
-    c.username = o.user;
-    c.password = o.password;
-    c.digest = o.digest;
-    c.basic = basic;
-    c.log = o.log;
+    auto c = vendor_config<vapix::VapixConfig>(o);
     c.camera = o.channel;
-    auto cam = std::make_unique<vapix::VapixCamera>(std::move(c));
-    auto* raw = cam.get();
-    p.failed_step = [raw] { return raw->failed_step(); };
-    p.auth = [raw] { return raw->auth_in_use(); };
-    p.snapshot_uri = [raw] { return raw->snapshot_uri(); };
-    p.camera = std::move(cam);
+    p = vendor_probe(std::make_unique<vapix::VapixCamera>(std::move(c)));
   } else if (o.driver == "isapi") {
-    isapi::IsapiConfig c;
-    c.url = o.url;
-    c.username = o.user;
-    c.password = o.password;
-    c.digest = o.digest;
-    c.basic = basic;
-    c.log = o.log;
+    auto c = vendor_config<isapi::IsapiConfig>(o);
     c.channel = o.channel;
-    auto cam = std::make_unique<isapi::IsapiCamera>(std::move(c));
-    auto* raw = cam.get();
-    p.failed_step = [raw] { return raw->failed_step(); };
-    p.auth = [raw] { return raw->auth_in_use(); };
-    p.snapshot_uri = [raw] { return raw->snapshot_uri(); };
-    p.camera = std::move(cam);
+    p = vendor_probe(std::make_unique<isapi::IsapiCamera>(std::move(c)));
   } else {
     onvif::OnvifConfig c;
     c.device_url = o.url;
@@ -214,20 +216,18 @@ json calibration_of(const drivers::PtzCamera& cam) {
   };
   json out = {{"pan", axis(axes.pan)}, {"tilt", axis(axes.tilt)}, {"zoom", nullptr}};
   std::string error;
-  const auto resolved = drivers::resolve_calibration({}, axes, cam.ranges(), error);
-  if (resolved) {
-    out["zoom"] = drivers::calibration_to_json(*resolved)["zoom"];
-  } else {
-    if (axes.hfov_deg_at_zoom_min && axes.hfov_deg_at_zoom_max && cam.ranges().zoom.present()) {
-      drivers::CalibrationSpec spec;
-      spec.pan = drivers::AxisMap{0.0, 1.0, -1.0, 1.0};
-      spec.tilt = drivers::AxisMap{0.0, 1.0, -1.0, 0.0};
-      if (const auto z = drivers::resolve_calibration(spec, axes, cam.ranges(), error))
-        out["zoom"] = drivers::calibration_to_json(*z)["zoom"];
-    }
-    (void)drivers::resolve_calibration({}, axes, cam.ranges(), error);
-    out["missing"] = error;
+  if (const auto whole = drivers::resolve_calibration({}, axes, cam.ranges(), error)) {
+    out["zoom"] = drivers::calibration_to_json(*whole)["zoom"];
+    return out;
   }
+  out["missing"] = error;  // the first part the configuration must give
+  // The zoom the camera's field angles give, even when pan or tilt is what is missing.
+  drivers::CalibrationSpec placeholders;
+  placeholders.pan = drivers::AxisMap{0.0, 1.0, -1.0, 1.0};
+  placeholders.tilt = drivers::AxisMap{0.0, 1.0, -1.0, 0.0};
+  std::string ignored;
+  if (const auto z = drivers::resolve_calibration(placeholders, axes, cam.ranges(), ignored))
+    out["zoom"] = drivers::calibration_to_json(*z)["zoom"];
   return out;
 }
 
