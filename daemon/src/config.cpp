@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "ptzcov/daemon/density_limits.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
+#include "ptzcov/drivers/fixed_camera.hpp"
 #include "ptzcov/fields/reader.hpp"
 #include "ptzcov/scenario/scenario.hpp"
 
@@ -138,12 +140,20 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
   problems.check([&] {
     j.read_string("driver", cam.driver);
     if (cam.driver != "onvif" && cam.driver != "vapix" && cam.driver != "isapi" &&
-        cam.driver != "fake") {
+        cam.driver != "fixed" && cam.driver != "fake") {
       throw ScenarioError(j.path_of("driver"), "unknown driver \"" + cam.driver +
-                                                   "\" (known: onvif, vapix, isapi, fake)");
+                                                   "\" (known: onvif, vapix, isapi, fixed, fake)");
     }
   });
+  const bool fixed = cam.driver == "fixed";
   problems.check([&] {
+    if (fixed) {
+      // Nothing to talk to: an address or credentials would suggest otherwise.
+      for (const char* key : {"url", "user", "password", "profile", "digest"}) {
+        if (j.find(key)) throw ScenarioError(j.path_of(key), "not for \"driver\": \"fixed\"");
+      }
+      return;
+    }
     const bool in_process = cam.driver == "fake";  // no address, no credentials
     if (in_process) {
       j.read_string("url", cam.url);
@@ -194,6 +204,32 @@ CameraConfig parse_camera(fields::Object j, const coverage::SensingParams& defau
   problems.check([&] {
     const fields::Json* calibration = j.find("calibration");
     const Eigen::Vector3d position = j.vec3("position");
+    if (fixed) {
+      // Known whatever goes wrong below, so that none is reported a second time as unknown.
+      (void)j.find("direction");
+      (void)j.find("half_angle_deg");
+      if (calibration)
+        throw ScenarioError(j.path_of("calibration"),
+                            "not for \"driver\": \"fixed\": give \"direction\" and "
+                            "\"half_angle_deg\"");
+      const Eigen::Vector3d direction = j.vec3("direction");
+      const double half_angle = j.number("half_angle_deg");
+      std::string error;
+      const auto cal = drivers::fixed_calibration(position, direction,
+                                                  half_angle * std::numbers::pi / 180.0, error);
+      if (!cal) {
+        const std::string key = error.substr(0, error.find(':'));
+        throw ScenarioError(j.path_of(key), error.substr(error.find(':') + 2));
+      }
+      cam.calibration = *cal;
+      calibrated = true;
+      return;
+    }
+    for (const char* key : {"direction", "half_angle_deg"}) {
+      if (j.find(key))
+        throw ScenarioError(j.path_of(key),
+                            "only for \"driver\": \"fixed\" (a PTZ camera's view is read from it)");
+    }
     if (vendor) {
       // The vendor interfaces report angles: what the config leaves out comes from the camera.
       static const fields::Json kLevel = fields::Json::object();

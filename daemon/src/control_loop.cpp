@@ -89,7 +89,7 @@ IterationReport ControlLoop::step() {
     r.native = link.reading()->pose;
     r.direction = pose.v;
     r.half_angle = pose.alpha;
-    cameras.push_back(drivers::model_camera(cal, pose, link.config().params));
+    cameras.push_back(drivers::model_camera(cal, pose, link.config().params, link.movable()));
     online.push_back(i);
     report.model_camera_ids.push_back(r.id);
   }

@@ -8,6 +8,7 @@ add_library(ptzcov_camera
   src/calibration_json.cpp
   src/calibration_fit.cpp
   src/calibration_spec.cpp
+  src/fixed_camera.cpp
   src/motion.cpp
   src/settle.cpp
   src/snapshot_at_rest.cpp)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "ptzcov/drivers/calibration_fit.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 #include "ptzcov/drivers/calibration_spec.hpp"
 
@@ -146,6 +147,39 @@ TEST(CalibrationSpec, WhatIsGivenIsValidatedWithTheFieldNamed) {
             std::string::npos);
   EXPECT_NE(refused(R"({"colour": "red"})").find("colour"), std::string::npos);
   EXPECT_EQ(refused(R"({})"), "accepted");
+}
+
+}  // namespace
+
+namespace {
+
+// A zoom-only unit: pan and tilt neither configured, reported nor advertised. They are fixed
+// where the mount points, and the fit does not report them as missing.
+TEST(CalibrationSpec, AnAxisTheCameraCannotMoveIsFixedWhereTheMountPoints) {
+  PtzRanges zoom_only = vapix_ranges();
+  zoom_only.pan = {};
+  zoom_only.tilt = {};
+  DeviceAxes d = vapix_axes(48.0, 2.0);
+  d.pan.reset();
+  d.tilt.reset();
+  CalibrationSpec spec;
+  spec.mount = rotation_ypr(30 * kDeg, 40 * kDeg, 0.0);
+  std::string error;
+  const auto cal = resolve_calibration(spec, d, zoom_only, error);
+  ASSERT_TRUE(cal) << error;
+  EXPECT_TRUE(is_fixed_axis(cal->pan));
+  EXPECT_TRUE(is_fixed_axis(cal->tilt));
+  // Read as native 0, it looks along the mount's x axis.
+  EXPECT_LT((direction(*cal, 0.0, 0.0) - spec.mount.col(0)).norm(), 1e-15);
+  const CalibrationFit fit = fit_calibration(*cal, zoom_only);
+  EXPECT_TRUE(fit.mismatches.empty()) << fit.mismatches.front();
+  EXPECT_FALSE(fit.pan.present());
+  EXPECT_TRUE(fit.zoom.present());
+  // An axis the camera advertises but does not report in degrees is still missing.
+  PtzRanges pans = zoom_only;
+  pans.pan = {-1.0, 1.0};
+  EXPECT_FALSE(resolve_calibration(spec, d, pans, error));
+  EXPECT_EQ(error.rfind("pan: missing", 0), 0u) << error;
 }
 
 }  // namespace

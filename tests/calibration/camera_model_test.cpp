@@ -126,3 +126,75 @@ TEST(CameraModel, APoseOutsideTheTableWidensTheLimitsToHoldIt) {
 }
 
 }  // namespace
+
+#include "ptzcov/coverage/engine.hpp"
+#include "ptzcov/coverage/laws.hpp"
+
+namespace {
+
+// Mixed networks (full PTZ, zoom-only, pan-only, fixed cameras) on seeded random calibrations
+// and densities: along the discrete law H never falls (Theorem 4, each camera's step an ascent
+// step on its own cell within the axes it has) and every pinned axis stays where it was.
+TEST(CameraModel, OnMixedNetworksHNeverFallsAndPinnedAxesNeverMove) {
+  namespace drivers = ptzcov::drivers;
+  namespace coverage = ptzcov::coverage;
+  std::mt19937_64 rng(20261219);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d lo(0, 0, 0), hi(5, 6, 4);
+  const coverage::Grid grid(lo, hi, Eigen::Vector3i(15, 18, 12));
+  coverage::Engine engine;
+  const drivers::MovableAxes kinds[] = {
+      {true, true, true}, {false, false, true}, {true, false, true}, {false, false, false}};
+  for (const auto sensing : {coverage::Sensing::kUnlimited, coverage::Sensing::kLimited}) {
+    const coverage::Model model{sensing, 0.01};
+    for (int trial = 0; trial < 4; ++trial) {
+      coverage::Density density;
+      density.base = 0.2;
+      for (int g = 0; g < 3; ++g) {
+        density.gaussians.push_back(
+            {Eigen::Vector3d(5 * u(rng), 6 * u(rng), 0.0), 0.5 + u(rng), 5.0 + 10.0 * u(rng)});
+      }
+      const coverage::Site site(grid, density);
+      std::vector<coverage::Camera> cams;
+      std::vector<drivers::MovableAxes> movable;
+      for (int i = 0; i < 4; ++i) {
+        drivers::Calibration cal = random_calibration(rng);
+        cal.position = Eigen::Vector3d(0.2 + 4.6 * u(rng), 0.2 + 5.6 * u(rng), 3.8);
+        const auto pose = drivers::to_model(cal, random_inside(cal, rng));
+        movable.push_back(kinds[(i + trial) % 4]);
+        cams.push_back(drivers::model_camera(cal, pose, {4.0, 3.0, 1.0, 2.0}, movable.back()));
+      }
+      const std::vector<coverage::Camera> first = cams;
+      double previous = -1.0;
+      for (int k = 0; k < 12; ++k) {
+        const auto step = coverage::discrete_step(engine, site, model, cams);
+        ASSERT_GE(step.start.H, previous - 1e-12 * std::abs(previous))
+            << "trial " << trial << " iteration " << k;
+        previous = step.start.H;
+        for (std::size_t i = 0; i < cams.size(); ++i) {
+          const auto& pt = std::get<coverage::PanTiltLimit>(first[i].limits.direction);
+          const auto was = coverage::to_pan_tilt(pt, first[i].direction);
+          const auto now = coverage::to_pan_tilt(pt, step.next[i].direction);
+          if (!movable[i].pan) {
+            ASSERT_NEAR(now.pan, was.pan, 1e-12) << "camera " << i;
+          }
+          if (!movable[i].tilt) {
+            ASSERT_NEAR(now.tilt, was.tilt, 1e-12) << "camera " << i;
+          }
+          if (!movable[i].zoom) {
+            ASSERT_EQ(step.next[i].half_angle, first[i].half_angle) << "camera " << i;
+          }
+        }
+        cams = step.next;
+      }
+      // The full PTZ camera did move: the test is not passing on a network that stands still.
+      const auto full = static_cast<std::size_t>((4 - trial) % 4);
+      EXPECT_GT(angle_between(cams[full].direction, first[full].direction) +
+                    std::abs(cams[full].half_angle - first[full].half_angle),
+                1e-3)
+          << "trial " << trial;
+    }
+  }
+}
+
+}  // namespace

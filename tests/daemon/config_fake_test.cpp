@@ -57,9 +57,10 @@ TEST(ConfigFake, OnlyTheFakeDriverGoesWithoutAUrl) {
   doc["cameras"][1]["driver"] = "onvif";
   EXPECT_EQ(problems_of(doc), "cameras[1].url: missing");
   doc["cameras"][1]["driver"] = "rtsp";
-  EXPECT_NE(problems_of(doc).find(
-                "cameras[1].driver: unknown driver \"rtsp\" (known: onvif, vapix, isapi, fake)"),
-            std::string::npos);
+  EXPECT_NE(
+      problems_of(doc).find(
+          "cameras[1].driver: unknown driver \"rtsp\" (known: onvif, vapix, isapi, fixed, fake)"),
+      std::string::npos);
   doc["cameras"][1]["driver"] = "fake";
   doc["cameras"][1]["url"] = "http://127.0.0.1:9/onvif/device_service";  // allowed, unused
   EXPECT_EQ(problems_of(doc), "");

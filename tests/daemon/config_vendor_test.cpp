@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -101,7 +102,7 @@ TEST(ConfigVendor, EachDriversOwnFieldsAreRefusedElsewhereByName) {
   c = {{"driver", "vapix"}, {"url", "http://127.0.0.1:9001"}, {"basic_auth", "yes"}};
   EXPECT_EQ(problem(site(c)).rfind("cameras[0].basic_auth: ", 0), 0u) << problem(site(c));
   c = {{"driver", "hikvision"}, {"url", "http://127.0.0.1:9001"}};
-  EXPECT_NE(problem(site(c)).find("known: onvif, vapix, isapi, fake"), std::string::npos);
+  EXPECT_NE(problem(site(c)).find("known: onvif, vapix, isapi, fixed, fake"), std::string::npos);
   // ONVIF still needs its whole calibration: its generic spaces say nothing about angles.
   c = onvif;
   c["calibration"].erase("pan");
@@ -114,6 +115,46 @@ TEST(ConfigVendor, EachDriversOwnFieldsAreRefusedElsewhereByName) {
        {"calibration", {{"tilt", {{"native", {0, 900}}, {"angle_deg", {0, 120}}}}}}};
   EXPECT_EQ(problem(site(c)).rfind("cameras[0].calibration: tilt.angle", 0), 0u)
       << problem(site(c));
+}
+
+}  // namespace
+}  // namespace ptzcov
+
+namespace ptzcov {
+namespace {
+
+TEST(ConfigVendor, AFixedCameraIsItsDirectionAndAngleOfView) {
+  const auto config = daemon::parse_config(
+      site({{"driver", "fixed"}, {"direction", {1, 1, -1}}, {"half_angle_deg", 20}}));
+  const auto& cam = config.cameras.at(0);
+  EXPECT_EQ(cam.driver, "fixed");
+  const auto pose = drivers::to_model(cam.calibration, {0.0, 0.0, 0.0});
+  EXPECT_LT((pose.v - Eigen::Vector3d(1, 1, -1).normalized()).norm(), 1e-15);
+  EXPECT_NEAR(pose.alpha, 20.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(problem(site({{"driver", "fixed"}, {"direction", {0, 0, 0}}, {"half_angle_deg", 20}})),
+            "cameras[0].direction: must be a finite, non-zero vector");
+  EXPECT_EQ(problem(site({{"driver", "fixed"}, {"direction", {1, 0, 0}}, {"half_angle_deg", 95}})),
+            "cameras[0].half_angle_deg: must be in (0, 90)");
+  EXPECT_EQ(problem(site({{"driver", "fixed"},
+                          {"direction", {1, 0, 0}},
+                          {"half_angle_deg", 20},
+                          {"url", "http://127.0.0.1:9001"}})),
+            "cameras[0].url: not for \"driver\": \"fixed\"");
+  EXPECT_EQ(problem(site({{"driver", "fixed"}, {"half_angle_deg", 20}}))
+                .rfind("cameras[0].direction: ", 0),
+            0u);
+  EXPECT_EQ(problem(site({{"driver", "fixed"},
+                          {"direction", {1, 0, 0}},
+                          {"half_angle_deg", 20},
+                          {"calibration", json::object()}}))
+                .rfind("cameras[0].calibration: not for", 0),
+            0u);
+  // A PTZ camera's view is read from it, not configured.
+  EXPECT_EQ(
+      problem(
+          site({{"driver", "vapix"}, {"url", "http://127.0.0.1:9001"}, {"direction", {1, 0, 0}}}))
+          .rfind("cameras[0].direction: only for \"driver\": \"fixed\"", 0),
+      0u);
 }
 
 }  // namespace

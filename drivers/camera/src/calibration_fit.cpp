@@ -20,9 +20,10 @@ std::string span(double lo, double hi) {
 
 // The overlap of [lo, hi] with `advertised`, or nothing (reported in `mismatches`).
 std::optional<Range> overlap(const char* axis, double lo, double hi, const Range& advertised,
-                             std::vector<std::string>& mismatches) {
+                             std::vector<std::string>& mismatches, bool fixed = false) {
   const std::string calibrated = std::string(axis) + ": calibrated native " + span(lo, hi);
   if (!advertised.present()) {
+    if (fixed) return std::nullopt;  // an axis that never moves, as the calibration says
     mismatches.push_back(calibrated + ", but the camera advertises no " + axis +
                          " axis: it is not moved");
     return std::nullopt;
@@ -91,13 +92,13 @@ CalibrationFit fit_calibration(const Calibration& calibration, const PtzRanges& 
   CalibrationFit fit;
   fit.calibration = calibration;
   Calibration& c = fit.calibration;
-  if (const auto r =
-          overlap("pan", c.pan.native_min, c.pan.native_max, advertised.pan, fit.mismatches)) {
+  if (const auto r = overlap("pan", c.pan.native_min, c.pan.native_max, advertised.pan,
+                             fit.mismatches, is_fixed_axis(c.pan))) {
     restrict_axis(c.pan, *r);
     fit.pan = *r;
   }
-  if (const auto r =
-          overlap("tilt", c.tilt.native_min, c.tilt.native_max, advertised.tilt, fit.mismatches)) {
+  if (const auto r = overlap("tilt", c.tilt.native_min, c.tilt.native_max, advertised.tilt,
+                             fit.mismatches, is_fixed_axis(c.tilt))) {
     restrict_axis(c.tilt, *r);
     fit.tilt = *r;
   }

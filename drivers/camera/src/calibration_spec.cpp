@@ -46,11 +46,13 @@ std::optional<Calibration> resolve_calibration(const CalibrationSpec& spec,
   c.position = spec.position;
   c.mount = spec.mount;
   const auto axis = [&](const std::optional<AxisMap>& given, const std::optional<AxisMap>& reported,
-                        const char* name, AxisMap& out) {
+                        const Range& range, const char* name, AxisMap& out) {
     if (given) {
       out = *given;
     } else if (reported) {
       out = *reported;
+    } else if (!range.present()) {
+      out = kFixedAxis;  // it never moves: the drivers read it as 0, where the mount points
     } else {
       error = std::string(name) +
               ": missing, and the camera does not report this axis in degrees (give \"native\" "
@@ -59,7 +61,8 @@ std::optional<Calibration> resolve_calibration(const CalibrationSpec& spec,
     }
     return true;
   };
-  if (!axis(spec.pan, device.pan, "pan", c.pan) || !axis(spec.tilt, device.tilt, "tilt", c.tilt))
+  if (!axis(spec.pan, device.pan, advertised.pan, "pan", c.pan) ||
+      !axis(spec.tilt, device.tilt, advertised.tilt, "tilt", c.tilt))
     return std::nullopt;
   if (spec.zoom) {
     c.zoom = *spec.zoom;

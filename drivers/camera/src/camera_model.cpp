@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <numbers>
+#include <variant>
+
+#include "ptzcov/coverage/limits.hpp"
 
 namespace ptzcov::drivers {
 
@@ -30,6 +33,19 @@ coverage::Camera model_camera(const Calibration& cal, const ModelPose& pose,
   cam.limits = limits_of(cal);
   cam.limits.alpha_min = std::min(cam.limits.alpha_min, cam.half_angle);
   cam.limits.alpha_max = std::max(cam.limits.alpha_max, cam.half_angle);
+  return cam;
+}
+
+coverage::Camera model_camera(const Calibration& cal, const ModelPose& pose,
+                              const coverage::SensingParams& params, const MovableAxes& movable) {
+  coverage::Camera cam = model_camera(cal, pose, params);
+  if (!movable.pan || !movable.tilt) {
+    auto& pt = std::get<coverage::PanTiltLimit>(cam.limits.direction);
+    const coverage::PanTilt at = coverage::to_pan_tilt(pt, cam.direction);
+    if (!movable.pan) pt.pan_min = pt.pan_max = at.pan;
+    if (!movable.tilt) pt.tilt_min = pt.tilt_max = at.tilt;
+  }
+  if (!movable.zoom) cam.limits.alpha_min = cam.limits.alpha_max = cam.half_angle;
   return cam;
 }
 

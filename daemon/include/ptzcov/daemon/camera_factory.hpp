@@ -12,8 +12,9 @@ namespace ptzcov::daemon {
 
 using CameraFactory = std::function<std::unique_ptr<drivers::PtzCamera>(const CameraConfig&)>;
 
-// "onvif", "vapix", "isapi" or "fake" (what parse_config accepts), the drivers' log lines in the
-// daemon's log prefixed with the camera's id; throws std::invalid_argument for anything else.
+// "onvif", "vapix", "isapi", "fixed" or "fake" (what parse_config accepts), the drivers' log lines
+// in the daemon's log prefixed with the camera's id; throws std::invalid_argument for anything
+// else.
 std::unique_ptr<drivers::PtzCamera> make_camera(const CameraConfig& config);
 
 // The ONVIF driver; its log lines go to the daemon's log, prefixed with the camera's id.

@@ -39,6 +39,7 @@
 #include "ptzcov/daemon/camera_factory.hpp"
 #include "ptzcov/daemon/config.hpp"
 #include "ptzcov/drivers/calibration_fit.hpp"
+#include "ptzcov/drivers/camera_model.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
 #include "ptzcov/drivers/snapshot_at_rest.hpp"
 
@@ -63,6 +64,11 @@ class CameraLink {
   // The configured calibration, cut to the advertised ranges once connected.
   const drivers::Calibration& calibration() const noexcept { return fit_.calibration; }
   const std::vector<std::string>& range_mismatches() const noexcept { return fit_.mismatches; }
+  // The axes it moves: those whose calibrated range overlaps an advertised one. The others are
+  // pinned in the model where the camera is (drivers::model_camera).
+  drivers::MovableAxes movable() const noexcept {
+    return {fit_.pan.present(), fit_.tilt.present(), fit_.zoom.present()};
+  }
   // Where a move to `pose` takes the camera (drivers::CalibrationFit::reachable).
   drivers::NativePose reachable(const drivers::NativePose& pose) const {
     return fit_.reachable(pose);

@@ -23,7 +23,8 @@ namespace ptzcov::daemon {
 
 struct CameraConfig {
   std::string id;
-  // "onvif"; "vapix" (Axis) or "isapi" (Hikvision), the vendors' HTTP interfaces; or "fake":
+  // "onvif"; "vapix" (Axis) or "isapi" (Hikvision), the vendors' HTTP interfaces; "fixed": a
+  // camera that does not move, given by its "direction" and "half_angle_deg"; or "fake":
   // in-process, no url or credentials.
   std::string driver = "onvif";
   // onvif: the device service, e.g. http://127.0.0.1:8081/onvif/device_service; vapix and isapi:

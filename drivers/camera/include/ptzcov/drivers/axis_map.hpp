@@ -22,4 +22,13 @@ struct AxisMap {
   }
 };
 
+// Native 0 <-> angle 0, one native unit per radian: the map of an axis that never moves (the
+// drivers read it as 0), so the camera looks where its mount's pan 0 / tilt 0 does.
+inline constexpr AxisMap kFixedAxis{-1.0, 1.0, -1.0, 1.0};
+
+inline bool is_fixed_axis(const AxisMap& a) noexcept {
+  return a.native_min == kFixedAxis.native_min && a.native_max == kFixedAxis.native_max &&
+         a.angle_at_min == kFixedAxis.angle_at_min && a.angle_at_max == kFixedAxis.angle_at_max;
+}
+
 }  // namespace ptzcov::drivers

@@ -1,7 +1,9 @@
 // CalibrationSpec: a configured calibration that may leave axes to the camera, completed at
 // connect from what the camera reports (DeviceAxes, its advertised ranges).
 //
-// - pan, tilt: the configured map, else the device's (a vendor driver reporting degrees).
+// - pan, tilt: the configured map, else the device's (a vendor driver reporting degrees), else,
+//   for an axis the camera cannot move (it advertises none: a zoom-only unit), kFixedAxis: the
+//   drivers read such an axis as 0, so the camera looks where its mount's pan 0 / tilt 0 does.
 // - zoom: a configured table as it is; a configured lens by the lens law over the zoom range
 //   the camera advertises; else the horizontal field angles the camera reports at its zoom ends
 //   (VAPIX), turned vertical with the image's aspect, the lens law between them (the pinhole

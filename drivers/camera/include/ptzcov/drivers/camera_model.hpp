@@ -18,4 +18,18 @@ coverage::CameraLimits limits_of(const Calibration& calibration);
 coverage::Camera model_camera(const Calibration& calibration, const ModelPose& pose,
                               const coverage::SensingParams& params);
 
+// Which axes a camera moves (a zoom-only unit: no pan or tilt; a fixed camera: none).
+struct MovableAxes {
+  bool pan = true;
+  bool tilt = true;
+  bool zoom = true;
+};
+
+// As above, with every axis the camera cannot move pinned where it is: a degenerate pan or tilt
+// range at the pose's angle, a half-angle range of the pose's alpha. The law then moves only the
+// axes the camera has, and each camera's step is still an ascent step on its own cell (its
+// target clamped to a set that holds its pose), so H still never falls (Theorem 4).
+coverage::Camera model_camera(const Calibration& calibration, const ModelPose& pose,
+                              const coverage::SensingParams& params, const MovableAxes& movable);
+
 }  // namespace ptzcov::drivers
