@@ -99,11 +99,11 @@ TEST(PtzcovdDrivers, AVendorCameraThatGoesSilentIsMarkedOfflineAndRejoins) {
   };
   ASSERT_TRUE(test::wait_for_state(
       daemon.port(), [&](const json& s) { return online(s, 1) && online(s, 2); }, 30s));
-  for (const int i : {1, 2}) {
-    const int port = sim.port_base() + i;
+  for (const std::size_t i : {1u, 2u}) {
+    const int port = sim.port_base() + static_cast<int>(i);
     ASSERT_EQ(test::http(port, "POST", "/camsim/fault", R"({"silent": true})").status, 200);
     const auto off = test::wait_for_state(
-        daemon.port(), [&](const json& s) { return !online(s, static_cast<std::size_t>(i)); }, 20s);
+        daemon.port(), [&](const json& s) { return !online(s, i); }, 20s);
     ASSERT_TRUE(off) << "camera " << i << " never went offline";
     EXPECT_EQ((*off)["cameras"][i]["last_error"].get<std::string>().rfind("timeout", 0), 0u)
         << (*off)["cameras"][i].dump();
@@ -111,9 +111,81 @@ TEST(PtzcovdDrivers, AVendorCameraThatGoesSilentIsMarkedOfflineAndRejoins) {
     EXPECT_TRUE(online(*off, 0));
     ASSERT_EQ(test::http(port, "DELETE", "/camsim/fault").status, 200);
     ASSERT_TRUE(test::wait_for_state(
-        daemon.port(), [&](const json& s) { return online(s, static_cast<std::size_t>(i)); }, 20s))
+        daemon.port(), [&](const json& s) { return online(s, i); }, 20s))
         << "camera " << i << " never came back";
   }
+}
+
+// Item 4 of the issue on the live stack: a zoom-only VAPIX unit and a fixed camera share the
+// room with two PTZ cameras. The law moves only the axes each camera has, H never falls, and the
+// zoom-only unit looks where the scene says it does although only its mount was configured.
+TEST(PtzcovdDrivers, AFixedAndAZoomOnlyCameraKeepTheirAxesAndHNeverFalls) {
+  const fs::path dir = test::fresh_scratch_dir("ptzcovd", "mixed-fixed");
+  json scene = json::parse(std::ifstream(kMixedScene));
+  scene["cameras"][1]["absolute"] = {{"pan", false}, {"tilt", false}};
+  // Zoomed in at the start, so that the law has a zoom to move (from 14 degrees, the wide end,
+  // it would only ask for wider).
+  scene["cameras"][1]["half_angle_deg"] = 5;
+  const fs::path scene_path = dir / "zoom-only-scene.json";
+  std::ofstream(scene_path) << scene.dump(2);
+  test::CamsimProcess sim(PTZCOV_BIN, scene_path.string());
+  ASSERT_TRUE(sim.ready());
+  test::write_daemon_files(sim, dir);
+  json config = json::parse(std::ifstream(dir / "config.json"));
+  const Eigen::Vector3d fixed_direction(-1.0, -1.2, -1.5);
+  config["cameras"].push_back(
+      {{"id", "fixed1"},
+       {"driver", "fixed"},
+       {"position", {4.85, 6.35, 3.0}},
+       {"direction", {fixed_direction.x(), fixed_direction.y(), fixed_direction.z()}},
+       {"half_angle_deg", 25}});
+  std::ofstream(dir / "config.json") << config.dump(2);
+  test::DaemonProcess daemon(dir);
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  test::StreamClient stream(daemon.port());
+  ASSERT_TRUE(stream.connected());
+  std::vector<json> iterations;
+  while (iterations.empty() || (iterations.back()["converged"] != true && iterations.size() < 40)) {
+    const auto m = stream.next(20s);
+    ASSERT_TRUE(m) << "stream ended before rest: " << daemon.process().output();
+    if ((*m)["type"] == "iteration") iterations.push_back((*m)["state"]);
+  }
+  ASSERT_EQ(iterations.back()["converged"], true);
+  const json& first = iterations.front();
+  ASSERT_EQ(first["cameras"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(first["cameras"][i]["status"], "online") << i;
+  EXPECT_TRUE(first["cameras"][3]["range_mismatches"].empty());
+  EXPECT_TRUE(first["cameras"][1]["range_mismatches"].empty())
+      << first["cameras"][1]["range_mismatches"];
+  // The zoom-only unit looks where the scene points it.
+  const Eigen::Vector3d scene_direction = vec(scene["cameras"][1]["direction"]).normalized();
+  EXPECT_LT(degrees_between(vec(first["cameras"][1]["direction"]), scene_direction), 1e-6);
+  EXPECT_LT(degrees_between(vec(first["cameras"][3]["direction"]), fixed_direction), 1e-9);
+  double zoom_moved = 0.0;
+  for (std::size_t k = 0; k < iterations.size(); ++k) {
+    const json& it = iterations[k];
+    if (k > 0) {
+      EXPECT_GE(it["H"].get<double>(), iterations[k - 1]["H"].get<double>() * (1 - 1e-9))
+          << "iteration " << it["iteration"];
+    }
+    EXPECT_LT(degrees_between(vec(it["cameras"][1]["direction"]), scene_direction), 1e-6);
+    EXPECT_LT(degrees_between(vec(it["cameras"][3]["direction"]), fixed_direction), 1e-9);
+    EXPECT_NEAR(it["cameras"][3]["half_angle_deg"].get<double>(), 25.0, 1e-9);
+    zoom_moved =
+        std::max(zoom_moved, std::abs(it["cameras"][1]["half_angle_deg"].get<double>() -
+                                      first["cameras"][1]["half_angle_deg"].get<double>()));
+  }
+  // What it has, it uses: the zoom-only unit zoomed and the PTZ cameras turned.
+  EXPECT_GT(zoom_moved, 0.1);
+  EXPECT_GT(degrees_between(vec(iterations.back()["cameras"][0]["direction"]),
+                            vec(first["cameras"][0]["direction"])),
+            0.5);
+  EXPECT_GT(iterations.back()["H"].get<double>(), first["H"].get<double>());
+  std::printf(
+      "fixed + zoom-only network: %zu iterations, H %.6g -> %.6g, zoom-only unit's half "
+      "angle moved up to %.3f deg\n",
+      iterations.size(), first["H"].get<double>(), iterations.back()["H"].get<double>(),
+      zoom_moved);
 }
 
 }  // namespace

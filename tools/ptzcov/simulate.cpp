@@ -54,14 +54,17 @@ std::string read_file(const std::string& path) {
 }
 
 // A camsim scene's cameras as ptzcovd models them on camsim: the calibration camsim builds
-// from the scene, read through the daemon's own mapping, starting where camsim starts them.
+// from the scene, read through the daemon's own mapping, starting where camsim starts them,
+// with the axes a camera cannot move pinned.
 void model_scene_cameras(const std::string& text, scenario::Scenario& sc) {
   const camsim::Scene scene = camsim::parse_scene(nlohmann::json::parse(text));
   for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
     const camsim::SimCamera& sim = scene.cameras.at(i);  // both parsers keep the file's order
     if (sim.id != sc.ids[i]) throw std::logic_error("scene and scenario cameras out of order");
+    // A vendor unit that cannot move an axis keeps it, as the daemon pins it.
     sc.cameras[i] = drivers::model_camera(sim.cal, drivers::to_model(sim.cal, sim.initial),
-                                          sc.cameras[i].params);
+                                          sc.cameras[i].params,
+                                          {sim.absolute_pan, sim.absolute_tilt, sim.absolute_zoom});
   }
 }
 

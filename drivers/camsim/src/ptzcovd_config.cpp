@@ -41,6 +41,23 @@ std::optional<std::pair<double, double>> gaussian_at(const json& density,
   return std::nullopt;
 }
 
+// The mount as an integrator of a camera that cannot pan (and tilt) would give it: turned so
+// that its pan 0 (tilt 0) is where the camera looks, since the daemon reads such an axis as 0.
+// A camera that tilts but cannot pan keeps its tilt map, which the turn about the pan axis
+// leaves alone; one that pans but cannot tilt keeps the scene's mount (its view is then off by
+// its fixed tilt: not a unit anyone makes).
+json mount_of_view(const SimCamera& c) {
+  Eigen::Matrix3d mount = c.cal.mount;
+  if (!c.absolute_pan) {
+    const double pan = c.cal.pan.to_angle(c.initial.pan);
+    const double tilt = c.absolute_tilt ? 0.0 : c.cal.tilt.to_angle(c.initial.tilt);
+    mount = mount * drivers::rotation_ypr(pan, -tilt, 0.0);
+  }
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({mount(i, 0), mount(i, 1), mount(i, 2)});
+  return {{"matrix", rows}};
+}
+
 // What the daemon is told of a camera's calibration: all of it over ONVIF, whose generic spaces
 // say nothing about angles; over the vendor interfaces only what the camera does not report
 // (its mount, and for ISAPI, which reports no angle of view, the zoom table).
@@ -50,9 +67,9 @@ json calibration_for(const SimCamera& c) {
     case Protocol::kOnvif:
       return full;
     case Protocol::kVapix:
-      return {{"mount", full["mount"]}};
+      return {{"mount", mount_of_view(c)}};
     case Protocol::kIsapi:
-      return {{"mount", full["mount"]}, {"zoom", full["zoom"]}};
+      return {{"mount", mount_of_view(c)}, {"zoom", full["zoom"]}};
   }
   return full;
 }
