@@ -37,14 +37,7 @@ HttpResponse plain(int status, std::string_view content_type, std::string body) 
 }
 
 std::optional<double> parse_double(const std::optional<std::string>& text) {
-  if (!text) return std::nullopt;
-  const std::string_view t = soap::trim(*text);
-  double x = 0.0;
-  const auto res = std::from_chars(t.data(), t.data() + t.size(), x);
-  if (res.ec != std::errc() || res.ptr != t.data() + t.size() || !std::isfinite(x)) {
-    return std::nullopt;
-  }
-  return x;
+  return text ? soap::finite_number(*text) : std::nullopt;
 }
 
 std::string path_of(const std::string& target) {

@@ -115,13 +115,7 @@ HttpResponse response_status(int http, const Options& o, const std::string& url,
 }
 
 std::optional<double> number(const soap::Element& e) {
-  if (!e) return std::nullopt;
-  const std::string t(soap::trim(e.trimmed_text()));
-  double x = 0.0;
-  const auto res = std::from_chars(t.data(), t.data() + t.size(), x);
-  if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size() || !std::isfinite(x))
-    return std::nullopt;
-  return x;
+  return e ? soap::finite_number(e.trimmed_text()) : std::nullopt;
 }
 
 soap::Element child_ci(const soap::Element& e, std::string_view local) {

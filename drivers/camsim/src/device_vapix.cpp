@@ -106,10 +106,7 @@ std::vector<std::pair<std::string, std::string>> parse_query(std::string_view q)
 }
 
 std::optional<double> number(const std::string& s) {
-  double x = 0.0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
-  return x;
+  return soap::finite_number(s);
 }
 
 // Full horizontal angle of view, tenths of a degree, for half vertical angle alpha.

@@ -51,7 +51,7 @@ std::optional<double> number_child(const Element& parent, std::string_view where
     return std::nullopt;
   }
   const std::string t = c.trimmed_text();
-  auto v = parse_number(t);
+  auto v = soap::finite_number(t);
   if (!v) {
     error = std::string(where) + "/" + std::string(local) + " is not a number: '" +
             t.substr(0, 40) + "'";
@@ -85,13 +85,13 @@ std::optional<drivers::Range> attr_range(const Element& e, std::string_view wher
   const auto lo = e.attr("min"), hi = e.attr("max");
   std::optional<double> a, b;
   if (lo && hi) {
-    a = parse_number(*lo);
-    b = parse_number(*hi);
+    a = soap::finite_number(*lo);
+    b = soap::finite_number(*hi);
   } else if (const auto opt = e.attr("opt")) {
     std::string_view rest = *opt;
     while (!rest.empty()) {
       const auto comma = rest.find(',');
-      const auto v = parse_number(rest.substr(0, comma));
+      const auto v = soap::finite_number(rest.substr(0, comma));
       if (!v) {
         a.reset();
         break;
@@ -144,16 +144,6 @@ std::string ResponseStatus::describe() const {
   if (!sub_status_code.empty()) detail += (detail.empty() ? "" : ", ") + sub_status_code;
   if (!detail.empty()) s += " (" + detail + ")";
   return s;
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  text = soap::trim(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v))
-    return std::nullopt;
-  return v;
 }
 
 soap::Document parse_xml(std::string_view body, std::string& error) {

@@ -31,8 +31,8 @@ std::optional<int> int_child(const Element& e, std::string_view local) {
 }
 
 bool read_range(const Element& range, drivers::Range& out) {
-  const auto lo = parse_double(range.child(ns::kSchema, "Min").trimmed_text());
-  const auto hi = parse_double(range.child(ns::kSchema, "Max").trimmed_text());
+  const auto lo = soap::finite_number(range.child(ns::kSchema, "Min").trimmed_text());
+  const auto hi = soap::finite_number(range.child(ns::kSchema, "Max").trimmed_text());
   if (!lo || !hi || *lo > *hi) return false;
   out = {*lo, *hi};
   return true;
@@ -48,16 +48,6 @@ Element pick_space(const Element& spaces, std::string_view local, std::string_vi
 }
 
 }  // namespace
-
-std::optional<double> parse_double(std::string_view text) {
-  text = soap::trim(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v))
-    return std::nullopt;
-  return v;
-}
 
 bool parse_system_date_and_time(const Element& r, std::chrono::system_clock::time_point& utc,
                                 std::string& error) {
@@ -204,8 +194,8 @@ bool parse_ptz_status(const Element& r, const drivers::PtzRanges& ranges, driver
     return false;
   }
   if (const Element pt = pos.child(ns::kSchema, "PanTilt")) {
-    const auto x = parse_double(pt.attr("x").value_or(""));
-    const auto y = parse_double(pt.attr("y").value_or(""));
+    const auto x = soap::finite_number(pt.attr("x").value_or(""));
+    const auto y = soap::finite_number(pt.attr("y").value_or(""));
     if (!x || !y) {
       error = "Position/PanTilt lacks numeric x and y";
       return false;
@@ -214,7 +204,7 @@ bool parse_ptz_status(const Element& r, const drivers::PtzRanges& ranges, driver
     out.pose.tilt = *y;
   }
   if (const Element z = pos.child(ns::kSchema, "Zoom")) {
-    const auto x = parse_double(z.attr("x").value_or(""));
+    const auto x = soap::finite_number(z.attr("x").value_or(""));
     if (!x) {
       error = "Position/Zoom lacks a numeric x";
       return false;

@@ -4,6 +4,8 @@
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 
@@ -77,6 +79,16 @@ std::string_view trim(std::string_view s) noexcept {
   if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(kWs);
   return s.substr(b, e - b + 1);
+}
+
+std::optional<double> finite_number(std::string_view text) noexcept {
+  text = trim(text);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+    return std::nullopt;
+  return v;
 }
 
 bool iequals(std::string_view a, std::string_view b) noexcept {

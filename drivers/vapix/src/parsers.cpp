@@ -7,6 +7,8 @@
 #include <string>
 #include <system_error>
 
+#include "ptzcov/soap/xml.hpp"
+
 namespace ptzcov::vapix {
 
 namespace {
@@ -36,26 +38,15 @@ bool is_html(std::string_view body) {
   return head.rfind("<", 0) == 0;
 }
 
-bool to_number(std::string_view text, double& out) {
-  text = trim(text);
-  if (text.empty()) return false;
-  const auto res = std::from_chars(text.data(), text.data() + text.size(), out);
-  return res.ec == std::errc() && res.ptr == text.data() + text.size() && std::isfinite(out);
-}
-
 // "<key>: reason" for a numeric key; nullopt value when the key is missing.
 bool number(const std::map<std::string, std::string>& kv, const std::string& key,
             std::optional<double>& out, std::string& error) {
   out.reset();
   const auto it = kv.find(key);
   if (it == kv.end()) return true;
-  double x = 0.0;
-  if (!to_number(it->second, x)) {
-    error = key + ": " + quote(it->second) + " is not a finite number";
-    return false;
-  }
-  out = x;
-  return true;
+  out = soap::finite_number(it->second);
+  if (!out) error = key + ": " + quote(it->second) + " is not a finite number";
+  return out.has_value();
 }
 
 bool boolean(const std::map<std::string, std::string>& kv, const std::string& key, bool& out,

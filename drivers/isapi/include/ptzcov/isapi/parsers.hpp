@@ -75,7 +75,4 @@ bool parse_capabilities(std::string_view body, Capabilities& out, std::string& e
 bool parse_status(std::string_view body, PtzStatus& out, std::string& error);
 bool parse_response_status(std::string_view body, ResponseStatus& out, std::string& error);
 
-// A decimal number, as ISAPI writes them ("182", "-50", "18.2", " 10 "); nullopt otherwise.
-std::optional<double> parse_number(std::string_view text);
-
 }  // namespace ptzcov::isapi

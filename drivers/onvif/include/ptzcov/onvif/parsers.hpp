@@ -51,6 +51,4 @@ bool parse_snapshot_uri(const soap::Element& r, std::string& uri, std::string& e
 // The configured token if given (nullptr when absent), else the first profile with PTZ.
 const Profile* pick_profile(const std::vector<Profile>& profiles, const std::string& wanted);
 
-std::optional<double> parse_double(std::string_view text);
-
 }  // namespace ptzcov::onvif

@@ -77,5 +77,8 @@ class Document {
 
 std::string_view trim(std::string_view s) noexcept;
 bool iequals(std::string_view a, std::string_view b) noexcept;
+// A finite decimal number as cameras write them ("182", "-50", "+18.2", " 10 "): whitespace
+// around it and a leading '+' allowed, nothing else; nullopt for anything else, NaN and inf.
+std::optional<double> finite_number(std::string_view text) noexcept;
 
 }  // namespace ptzcov::soap
