@@ -10,7 +10,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=${PTZCOV_BUILD_TYPE:-Re
 cmake --build "$build" -j 2 --target ptzcov ptzcovd ws_load > /dev/null
 ptzcovd=${PTZCOV_PTZCOVD:-$build/tools/ptzcovd/ptzcovd}
 tmp=$(mktemp -d)
-base=$((30000 + RANDOM % 20000))
+base=$((20000 + RANDOM % 12000))  # below the ephemeral ports (32768..) clients take
 port=$((base + 10))
 bench_cleanup() {
   kill "${daemon:-}" "${camsim:-}" "${wsload:-}" "${flood:-}" 2> /dev/null || true

@@ -15,7 +15,7 @@ cmake --build "$build" -j 2 --target ptzcov ptzcovd > /dev/null
 ptzcov="$build/tools/ptzcov/ptzcov"
 ptzcovd="$build/tools/ptzcovd/ptzcovd"
 tmp=$(mktemp -d)
-base=$((30000 + RANDOM % 20000))
+base=$((20000 + RANDOM % 12000))  # below the ephemeral ports (32768..) clients take
 cleanup() {
   kill "${daemon:-}" "${camsim:-}" 2> /dev/null || true
   wait 2> /dev/null || true

@@ -132,7 +132,8 @@ std::string raw_exchange(int port, std::string_view bytes, std::chrono::millisec
 
 int free_port_base(int count) {
   std::mt19937 rng(std::random_device{}());
-  std::uniform_int_distribution<int> pick(20000, 60000);
+  // Below the kernel's ephemeral range, where the tests' client connections take their ports.
+  std::uniform_int_distribution<int> pick(20000, 32000);
   for (int attempt = 0; attempt < 200; ++attempt) {
     const int base = pick(rng);
     bool ok = true;

@@ -39,7 +39,8 @@ class IsapiCamsim : public ::testing::Test {
     scene_ = ptzcov::camsim::load_scene(kScene);
     std::mt19937 rng(std::random_device{}());
     for (int attempt = 0; attempt < 10 && !server_; ++attempt) {
-      base_ = std::uniform_int_distribution<int>(20000, 60000)(rng);
+      // Below the kernel's ephemeral range, where the tests' client connections take their ports.
+      base_ = std::uniform_int_distribution<int>(20000, 32000)(rng);
       try {
         server_ = std::make_unique<ptzcov::camsim::Server>(
             scene_, ptzcov::camsim::ServerOptions{"127.0.0.1", base_, {}, 2, {}});

@@ -103,7 +103,8 @@ function portFree(port) {
 
 export async function freePortBase(count) {
   for (let attempt = 0; attempt < 100; ++attempt) {
-    const base = 20000 + Math.floor(Math.random() * 40000);
+    // Below the kernel's ephemeral range (32768..), where client connections take their ports.
+    const base = 20000 + Math.floor(Math.random() * 12000);
     let ok = true;
     for (let i = 0; i < count && ok; ++i) ok = await portFree(base + i);
     if (ok) return base;

@@ -7,18 +7,20 @@
 
 namespace ptzcov::test {
 
-int random_port_base() {
-  std::mt19937 rng(static_cast<unsigned>(::getpid()) * 2654435761u);
-  return 20000 + static_cast<int>(rng() % 30000);
+int random_port_base(unsigned salt) {
+  std::mt19937 rng((static_cast<unsigned>(::getpid()) + salt * 7919u) * 2654435761u);
+  return kPortBaseMin +
+         static_cast<int>(rng() % static_cast<unsigned>(kPortBaseMax - kPortBaseMin));
 }
 
 CamsimProcess::CamsimProcess(std::string ptzcov_bin, std::string scene, std::string only,
                              int port_base)
     : bin_(std::move(ptzcov_bin)), scene_(std::move(scene)), only_(std::move(only)) {
   port_base_ = port_base > 0 ? port_base : random_port_base();
-  // A taken port makes camsim exit at once; step to other bases (they are 7 apart so that a
-  // scene's consecutive ports never overlap the previous attempt's).
-  for (int attempt = 0; attempt < 5 && !launch(); ++attempt) port_base_ += 7;
+  // A taken port makes camsim exit at once: try another base, drawn afresh so that a crowded
+  // neighbourhood of ports is left rather than stepped through.
+  for (unsigned attempt = 1; attempt <= 8 && !launch(); ++attempt)
+    port_base_ = port_base > 0 ? port_base_ + 7 : random_port_base(attempt);
 }
 
 bool CamsimProcess::launch() {

@@ -32,7 +32,14 @@ class CamsimProcess {
   std::unique_ptr<ChildProcess> process_;
 };
 
-// A pseudo-random base in 20000..49999 that differs between concurrently running test processes.
-int random_port_base();
+// Test servers listen below the kernel's ephemeral port range (32768..60999 by default on
+// Linux), where the tests' own client connections and the daemons' port-0 listeners take their
+// ports: a base drawn in there collides with live connections during a busy run.
+inline constexpr int kPortBaseMin = 20000;
+inline constexpr int kPortBaseMax = 32000;  // leaves room for a scene's ports and retry steps
+
+// A pseudo-random base in [kPortBaseMin, kPortBaseMax) that differs between concurrently running
+// test processes, and for each `salt` (a retry).
+int random_port_base(unsigned salt = 0);
 
 }  // namespace ptzcov::test
