@@ -70,8 +70,6 @@ bool CameraLink::fit_ranges() {
   }
   calibration_problem_.clear();
   fit_ = drivers::fit_calibration(calibration, driver_->ranges());
-  // A fixed camera advertises no axis by definition: nothing is missing.
-  if (config_.driver == "fixed") fit_.mismatches.clear();
   if (fit_.mismatches == logged_mismatches_) return true;
   for (const auto& m : fit_.mismatches) log_warning(config_.id + ": " + m);
   logged_mismatches_ = fit_.mismatches;

@@ -92,18 +92,21 @@ CalibrationFit fit_calibration(const Calibration& calibration, const PtzRanges& 
   CalibrationFit fit;
   fit.calibration = calibration;
   Calibration& c = fit.calibration;
+  // A camera that advertises no axis at all is a fixed camera: none of its axes is missing.
+  const bool fixed_camera =
+      !advertised.pan.present() && !advertised.tilt.present() && !advertised.zoom.present();
   if (const auto r = overlap("pan", c.pan.native_min, c.pan.native_max, advertised.pan,
-                             fit.mismatches, is_fixed_axis(c.pan))) {
+                             fit.mismatches, fixed_camera || is_fixed_axis(c.pan))) {
     restrict_axis(c.pan, *r);
     fit.pan = *r;
   }
   if (const auto r = overlap("tilt", c.tilt.native_min, c.tilt.native_max, advertised.tilt,
-                             fit.mismatches, is_fixed_axis(c.tilt))) {
+                             fit.mismatches, fixed_camera || is_fixed_axis(c.tilt))) {
     restrict_axis(c.tilt, *r);
     fit.tilt = *r;
   }
   if (const auto r = overlap("zoom", c.zoom.native_min(), c.zoom.native_max(), advertised.zoom,
-                             fit.mismatches)) {
+                             fit.mismatches, fixed_camera)) {
     restrict_zoom(c.zoom, *r);
     fit.zoom = *r;
   }
