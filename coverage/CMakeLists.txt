@@ -10,6 +10,8 @@ add_library(ptzcov_coverage
   src/worker_pool.cpp
   src/engine.cpp
   src/site.cpp
+  src/obstacle.cpp
+  src/sight.cpp
   src/kernel_common.cpp
   src/kernel_2d.cpp
   src/kernel_3d.cpp

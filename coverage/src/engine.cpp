@@ -7,6 +7,7 @@
 
 #include "kernel.hpp"
 #include "ptzcov/coverage/centroid.hpp"
+#include "sight_builder.hpp"
 #include "worker_pool.hpp"
 
 namespace ptzcov::coverage {
@@ -56,17 +57,132 @@ void validate(const Model& model) {
 }
 
 struct Engine::Workers {
-  explicit Workers(int threads) : pool(threads), scratch(static_cast<std::size_t>(threads)) {}
+  explicit Workers(int threads)
+      : pool(threads),
+        scratch(static_cast<std::size_t>(threads)),
+        hidden(static_cast<std::size_t>(threads)) {}
   WorkerPool pool;
-  std::vector<detail::RowScratch> scratch;  // one per pool slot
+  std::vector<detail::RowScratch> scratch;        // one per pool slot
+  std::vector<std::vector<std::uint8_t>> hidden;  // one per pool slot, for sight sets
+};
+
+// Sets are kept for the geometry of the last site seen; a different grid or obstacle list
+// starts afresh. Entries unused for a few diagrams go, so a trajectory of moving positions
+// (a planner trying mounts) does not grow the cache without bound.
+struct Engine::SightCache {
+  Eigen::VectorXd min, max;
+  Eigen::VectorXi resolution;
+  std::vector<Obstacle> obstacles;
+  struct Entry {
+    SightSet set;
+    std::uint64_t last_use = 0;
+  };
+  std::vector<Entry> entries;
+  std::uint64_t clock = 0;
+
+  bool matches(const Site& site) const {
+    const Grid& g = site.grid();
+    if (g.min().size() != min.size() || g.min() != min || g.max() != max ||
+        g.resolution() != resolution || site.obstacles().size() != obstacles.size()) {
+      return false;
+    }
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (site.obstacles()[k].min != obstacles[k].min ||
+          site.obstacles()[k].max != obstacles[k].max) {
+        return false;
+      }
+    }
+    return true;
+  }
+  void reset(const Site& site) {
+    min = site.grid().min();
+    max = site.grid().max();
+    resolution = site.grid().resolution();
+    obstacles = site.obstacles();
+    entries.clear();
+  }
+  const SightSet* find(const Eigen::VectorXd& position) {
+    for (Entry& e : entries) {
+      if (e.set.position() == position) {
+        e.last_use = clock;
+        return &e.set;
+      }
+    }
+    return nullptr;
+  }
+  void evict_stale(std::size_t keep_at_least) {
+    if (entries.size() <= keep_at_least) return;
+    std::erase_if(entries, [&](const Entry& e) { return e.last_use + 4 < clock; });
+  }
 };
 
 Engine::Engine(EngineOptions options)
-    : workers_(std::make_unique<Workers>(resolve_threads(options.threads))) {}
+    : workers_(std::make_unique<Workers>(resolve_threads(options.threads))),
+      sight_cache_(std::make_unique<SightCache>()) {}
 
 Engine::~Engine() = default;
 
-int Engine::threads() const noexcept { return workers_->pool.threads(); }
+int Engine::threads() const noexcept {
+  return workers_->pool.threads();
+}
+
+std::vector<SightSet> Engine::sight_sets(const Site& site,
+                                         std::span<const Eigen::VectorXd> positions) {
+  std::vector<SightSetBuilder> builders;
+  builders.reserve(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    try {
+      builders.emplace_back(site, positions[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("positions[" + std::to_string(i) + "]." + e.what());
+    }
+  }
+  const std::int64_t rows = builders.empty() ? 0 : builders.front().rows();
+  const std::int64_t chunks = std::min(rows, kMaxChunks);
+  std::vector<SightSetBuilder::RowChunk> parts(builders.size() * static_cast<std::size_t>(chunks));
+  workers_->pool.run(parts.size(), [&](std::size_t task, int slot) {
+    const std::size_t i = task / static_cast<std::size_t>(chunks);
+    const auto c = static_cast<std::int64_t>(task % static_cast<std::size_t>(chunks));
+    builders[i].build_rows(rows * c / chunks, rows * (c + 1) / chunks, parts[task],
+                           workers_->hidden[static_cast<std::size_t>(slot)]);
+  });
+  std::vector<SightSet> sets;
+  sets.reserve(builders.size());
+  for (std::size_t i = 0; i < builders.size(); ++i) {
+    sets.push_back(builders[i].assemble(std::span(parts).subspan(
+        i * static_cast<std::size_t>(chunks), static_cast<std::size_t>(chunks))));
+  }
+  return sets;
+}
+
+std::vector<const SightSet*> Engine::sight_sets_for(const Site& site,
+                                                    std::span<const Camera> cameras) {
+  SightCache& cache = *sight_cache_;
+  if (!cache.matches(site)) cache.reset(site);
+  ++cache.clock;
+  std::vector<Eigen::VectorXd> missing;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const auto& boxes = site.obstacles();
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      if (contains(boxes[k], cameras[i].position)) {
+        throw std::invalid_argument("cameras[" + std::to_string(i) +
+                                    "].position: inside obstacles[" + std::to_string(k) + "]");
+      }
+    }
+    if (cache.find(cameras[i].position) == nullptr &&
+        std::find(missing.begin(), missing.end(), cameras[i].position) == missing.end()) {
+      missing.push_back(cameras[i].position);
+    }
+  }
+  cache.evict_stale(cameras.size() + missing.size());
+  for (SightSet& set : sight_sets(site, missing)) {
+    cache.entries.push_back({std::move(set), cache.clock});
+  }
+  std::vector<const SightSet*> sight;
+  sight.reserve(cameras.size());
+  for (const Camera& camera : cameras) sight.push_back(cache.find(camera.position));
+  return sight;
+}
 
 Diagram Engine::diagram(const Site& site, const Model& model, std::span<const Camera> cameras,
                         const DiagramOptions& options) {
@@ -83,13 +199,16 @@ Diagram Engine::diagram(const Site& site, const Model& model, std::span<const Ca
     kernel_cameras.push_back(detail::make_kernel_camera(cameras[i], model.sensing));
   }
 
+  std::vector<const SightSet*> sight;
+  if (!site.obstacles().empty()) sight = sight_sets_for(site, cameras);
+
   Diagram result;
   if (options.raster) {
     const auto cells = static_cast<std::size_t>(site.grid().cell_count());
     result.raster = Raster{std::vector<std::int32_t>(cells, -1), std::vector<double>(cells, 0.0)};
   }
   const detail::PassInput input{&site, model.sensing, kernel_cameras,
-                                result.raster ? &*result.raster : nullptr};
+                                result.raster ? &*result.raster : nullptr, sight};
 
   const auto& res = site.grid().resolution();
   const std::int64_t rows = dim == 2 ? res[1] : std::int64_t{res[1]} * res[2];

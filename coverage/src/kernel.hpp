@@ -7,6 +7,7 @@
 
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/sight.hpp"
 #include "ptzcov/coverage/site.hpp"
 
 // No clones under the sanitizers: the clones' ifunc resolvers run while the dynamic loader
@@ -67,6 +68,8 @@ struct PassInput {
   Sensing sensing = Sensing::kUnlimited;
   std::span<const KernelCamera> cameras;
   Raster* raster = nullptr;  // written for the rows processed, when non-null
+  // One set per camera on a site with obstacles, empty otherwise (every cell in sight).
+  std::span<const SightSet* const> sight;
 };
 
 // Rows are lines of cells along x: row index iy (2-D) or iy + ny iz (3-D).

@@ -2,6 +2,7 @@
 // best camera per cell and adds the owner's terms of (9), (13) and (18) to its sums.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -155,6 +156,20 @@ template <int D, Sensing kSensing>
   sum.cells += t_cells;
 }
 
+// The smallest range holding every cell of `range` that a row's sight runs keep.
+inline IndexRange clip_to_sight(IndexRange range, std::span<const std::int32_t> runs) {
+  std::int64_t lo = range.hi, hi = range.lo;
+  for (std::size_t u = 0; u + 1 < runs.size(); u += 2) {
+    const std::int64_t a = std::max<std::int64_t>(range.lo, runs[u]);
+    const std::int64_t b = std::min<std::int64_t>(range.hi, runs[u + 1]);
+    if (a < b) {
+      lo = std::min(lo, a);
+      hi = std::max(hi, b);
+    }
+  }
+  return lo < hi ? IndexRange{lo, hi} : IndexRange{};
+}
+
 template <int D, Sensing kSensing>
 [[gnu::always_inline]] inline void run_rows(const PassInput& in, std::int64_t row_begin,
                                             std::int64_t row_end, CellSums* sums,
@@ -172,6 +187,7 @@ template <int D, Sensing kSensing>
   constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
   const std::size_t m = in.cameras.size();
 
+  const bool occluded = !in.sight.empty();
   scratch.reserve(static_cast<std::size_t>(nx), m);
   auto& [best_q, best_r, best_s, best_f, r, s, f, owner, ranges] = scratch;
 
@@ -182,6 +198,7 @@ template <int D, Sensing kSensing>
     std::int64_t lo = nx, hi = 0;
     for (std::size_t i = 0; i < m; ++i) {
       ranges[i] = row_candidates(in.cameras[i], in.sensing, y, z, x_min, dx, nx);
+      if (occluded) ranges[i] = clip_to_sight(ranges[i], in.sight[i]->row_runs(row));
       if (ranges[i].lo < ranges[i].hi) {
         lo = std::min(lo, ranges[i].lo);
         hi = std::max(hi, ranges[i].hi);
@@ -204,21 +221,34 @@ template <int D, Sensing kSensing>
       double* rp = r.data();
       double* sp = s.data();
       double* fp = f.data();
-      for (std::int64_t j = a; j < b; ++j) {
-        const double d0 = xs[static_cast<std::size_t>(j)] - k.p[0];
-        const double rr = std::sqrt(d0 * d0 + rho2);
-        // u := 0 at the camera (footnote 2); the guard keeps the division free of traps.
-        const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
-        rp[j] = rr;
-        sp[j] = (d0 * k.v[0] + byz) * inv;
-        if constexpr (!limited) {  // in the same pass: r is still in a register
-          const double t = rr - k.R;
-          fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
+      const auto visit = [&](std::int64_t va, std::int64_t vb) {
+        for (std::int64_t j = va; j < vb; ++j) {
+          const double d0 = xs[static_cast<std::size_t>(j)] - k.p[0];
+          const double rr = std::sqrt(d0 * d0 + rho2);
+          // u := 0 at the camera (footnote 2); the guard keeps the division free of traps.
+          const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
+          rp[j] = rr;
+          sp[j] = (d0 * k.v[0] + byz) * inv;
+          if constexpr (!limited) {  // in the same pass: r is still in a register
+            const double t = rr - k.R;
+            fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
+          }
         }
+        if constexpr (limited) resolution_power(k, rp, fp, va, vb);
+        blend_best<kSensing>(k, rp, sp, fp, static_cast<std::int64_t>(i), va, vb, best_q.data(),
+                             best_r.data(), best_s.data(), best_f.data(), owner.data());
+      };
+      if (!occluded) {
+        visit(a, b);
+        continue;
       }
-      if constexpr (limited) resolution_power(k, rp, fp, a, b);
-      blend_best<kSensing>(k, rp, sp, fp, static_cast<std::int64_t>(i), a, b, best_q.data(),
-                           best_r.data(), best_s.data(), best_f.data(), owner.data());
+      // Only the cells in sight: the others keep whatever camera saw them before, or nobody.
+      const auto runs = in.sight[i]->row_runs(row);
+      for (std::size_t u = 0; u + 1 < runs.size(); u += 2) {
+        const std::int64_t va = std::max<std::int64_t>(a, runs[u]);
+        const std::int64_t vb = std::min<std::int64_t>(b, runs[u + 1]);
+        if (va < vb) visit(va, vb);
+      }
     }
 
     const std::int64_t row_offset = row * nx;

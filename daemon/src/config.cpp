@@ -308,15 +308,17 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
     throw ConfigError(std::vector<ConfigProblem>{{"(document)", "expected a JSON object"}});
   fields::Object top(doc, "");
   std::optional<coverage::Grid> grid;
+  std::vector<coverage::Obstacle> obstacles;
   coverage::Model model;
   coverage::SensingParams defaults;
   coverage::Density density;
   problems.check([&] {
-    coverage::Grid parsed =
+    scenario::Environment parsed =
         scenario::parse_environment(top.object("environment").json(), "environment", max_cells);
-    if (parsed.dim() != 3)
+    if (parsed.grid.dim() != 3)
       throw ScenarioError("environment.min", "ptzcovd needs a 3-D environment");
-    grid = std::move(parsed);  // only a 3-D grid is kept: the checks below index three axes
+    grid = std::move(parsed.grid);  // only a 3-D grid is kept: the checks below index three axes
+    obstacles = std::move(parsed.obstacles);
   });
   problems.check(
       [&] { model = scenario::parse_model(top.object("model").json(), "model", defaults); });
@@ -333,7 +335,8 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
                       {},
                       {},
                       {},
-                      {}};
+                      {},
+                      std::move(obstacles)};
   problems.check([&] {
     const fields::Json& cameras = fields::array(top.at("cameras"), "cameras");
     std::set<std::string> ids;

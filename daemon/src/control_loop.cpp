@@ -22,14 +22,15 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 ControlLoop::ControlLoop(DaemonConfig config, const CameraFactory& factory,
                          coverage::EngineOptions engine)
     : config_(std::move(config)),
-      site_(std::make_shared<const coverage::Site>(config_.grid, config_.density)),
+      site_(
+          std::make_shared<const coverage::Site>(config_.grid, config_.density, config_.obstacles)),
       engine_(engine) {
   links_.reserve(config_.cameras.size());
   for (const auto& cam : config_.cameras) links_.emplace_back(cam, factory);
 }
 
 void ControlLoop::set_density(coverage::Density density) {
-  site_ = std::make_shared<const coverage::Site>(config_.grid, density);
+  site_ = std::make_shared<const coverage::Site>(config_.grid, density, config_.obstacles);
   config_.density = std::move(density);
 }
 
@@ -47,7 +48,7 @@ void ControlLoop::reconfigure(DaemonConfig config, const CameraFactory& factory)
     }
   }
   links_ = std::move(links);
-  site_ = std::make_shared<const coverage::Site>(config.grid, config.density);
+  site_ = std::make_shared<const coverage::Site>(config.grid, config.density, config.obstacles);
   config_ = std::move(config);
 }
 

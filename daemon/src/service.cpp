@@ -310,7 +310,8 @@ json Service::coverage(std::int64_t max_cells) const {
   // A coarser site over the same box and density when the site's own raster would be too big.
   std::optional<coverage::Site> sampled;
   if (resolution != g.resolution()) {
-    sampled.emplace(coverage::Grid(g.min(), g.max(), resolution), snap->site->density());
+    sampled.emplace(coverage::Grid(g.min(), g.max(), resolution), snap->site->density(),
+                    snap->site->obstacles());
   }
   const coverage::Site& site = sampled ? *sampled : *snap->site;
   coverage::Diagram d;

@@ -99,7 +99,49 @@ coverage::CameraLimits parse_limits(f::Object j, int dim) {
 
 }  // namespace
 
-coverage::Grid parse_environment(const json& doc, const std::string& path, std::int64_t max_cells) {
+std::vector<coverage::Obstacle> parse_obstacles(const json& doc, const std::string& path, int dim) {
+  const json& list = f::array(doc, path);
+  std::vector<coverage::Obstacle> boxes;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    f::Object b(list[k], f::index(path, k));
+    coverage::Obstacle box{b.vector("min", dim), b.vector("max", dim)};
+    for (int d = 0; d < dim; ++d) {
+      if (!(box.min[d] <= box.max[d])) {
+        throw ScenarioError(f::index(b.path_of("max"), static_cast<std::size_t>(d)),
+                            "must be >= min[" + std::to_string(d) + "]");
+      }
+    }
+    b.finish();
+    boxes.push_back(std::move(box));
+  }
+  return boxes;
+}
+
+coverage::Site make_site(coverage::Grid grid, coverage::Density density,
+                         std::vector<coverage::Obstacle> obstacles,
+                         const std::string& obstacles_path) {
+  const bool any = !obstacles.empty();
+  try {
+    return coverage::Site(std::move(grid), std::move(density), std::move(obstacles));
+  } catch (const std::invalid_argument& e) {
+    if (any) throw ScenarioError(obstacles_path, "cover every cell centre of the environment");
+    throw ScenarioError("density", e.what());
+  }
+}
+
+void check_outside_obstacles(const coverage::Camera& camera, const std::string& camera_path,
+                             std::span<const coverage::Obstacle> obstacles,
+                             const std::string& obstacles_path) {
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    if (coverage::contains(obstacles[k], camera.position)) {
+      throw ScenarioError(f::join(camera_path, "position"),
+                          "inside " + f::index(obstacles_path, k) +
+                              " (a camera must stand outside every obstacle)");
+    }
+  }
+}
+
+Environment parse_environment(const json& doc, const std::string& path, std::int64_t max_cells) {
   f::Object j(doc, path);
   const json& jmin = f::array(j.at("min"), j.path_of("min"));
   const int dim = static_cast<int>(jmin.size());
@@ -130,8 +172,11 @@ coverage::Grid parse_environment(const json& doc, const std::string& path, std::
                           "must exceed min");
     }
   }
+  std::vector<coverage::Obstacle> obstacles;
+  if (const json* o = j.find("obstacles"))
+    obstacles = parse_obstacles(*o, j.path_of("obstacles"), dim);
   j.finish();
-  return coverage::Grid(lo, hi, res, max_cells);
+  return {coverage::Grid(lo, hi, res, max_cells), std::move(obstacles)};
 }
 
 coverage::Model parse_model(const json& doc, const std::string& path,
@@ -216,8 +261,8 @@ coverage::Camera parse_camera(const json& doc, const std::string& path, int dim,
 
 Scenario parse_scenario(const json& doc, const ParseOptions& options) {
   f::Object j(doc, "");
-  coverage::Grid grid = parse_environment(j.at("environment"), "environment", options.max_cells);
-  const int dim = grid.dim();
+  Environment env = parse_environment(j.at("environment"), "environment", options.max_cells);
+  const int dim = env.grid.dim();
   coverage::SensingParams defaults;
   const coverage::Model model = parse_model(j.at("model"), "model", defaults);
   coverage::Density density = parse_density(j.at("density"), "density", dim);
@@ -230,13 +275,16 @@ Scenario parse_scenario(const json& doc, const ParseOptions& options) {
     std::string id;
     cameras.push_back(parse_camera(jc[i], f::index("cameras", i), dim, defaults,
                                    options.allow_unknown_camera_fields, id));
+    check_outside_obstacles(cameras.back(), f::index("cameras", i), env.obstacles,
+                            "environment.obstacles");
     if (!seen.insert(id).second) {
       throw ScenarioError(f::join(f::index("cameras", i), "id"), "duplicate id \"" + id + "\"");
     }
     ids.push_back(std::move(id));
   }
-  return Scenario{coverage::Site(std::move(grid), std::move(density)), model, std::move(ids),
-                  std::move(cameras)};
+  return Scenario{make_site(std::move(env.grid), std::move(density), std::move(env.obstacles),
+                            "environment.obstacles"),
+                  model, std::move(ids), std::move(cameras)};
 }
 
 Scenario parse_scenario_text(const std::string& text, const ParseOptions& options) {

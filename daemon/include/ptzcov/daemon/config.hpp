@@ -14,6 +14,7 @@
 #include "ptzcov/coverage/density.hpp"
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/grid.hpp"
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/drivers/calibration_spec.hpp"
@@ -107,6 +108,7 @@ struct DaemonConfig {
   LoopConfig loop;
   ApiConfig api;
   TagsConfig tags;  // disabled without a "tags" section: the density is the operators' alone
+  std::vector<coverage::Obstacle> obstacles;  // environment.obstacles
 };
 
 class ConfigError : public std::runtime_error {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/coverage/site.hpp"
 #include "ptzcov/fields/field_error.hpp"
 
@@ -35,9 +37,27 @@ struct ParseOptions {
 Scenario parse_scenario(const nlohmann::json& doc, const ParseOptions& options = {});
 Scenario parse_scenario_text(const std::string& text, const ParseOptions& options = {});
 
+// The environment object: the box and its grid, and the obstacles in it.
+struct Environment {
+  coverage::Grid grid;
+  std::vector<coverage::Obstacle> obstacles;
+};
+
 // The pieces, for documents that embed them (daemon configuration, camsim scenes).
-coverage::Grid parse_environment(const nlohmann::json& j, const std::string& path,
-                                 std::int64_t max_cells);
+Environment parse_environment(const nlohmann::json& j, const std::string& path,
+                              std::int64_t max_cells);
+// An obstacle list, `[{"min": [...], "max": [...]}]` in `dim` dimensions.
+std::vector<coverage::Obstacle> parse_obstacles(const nlohmann::json& j, const std::string& path,
+                                                int dim);
+// The site of a grid, a density and obstacles; a rejection names `obstacles_path` (all cells
+// covered) or the density.
+coverage::Site make_site(coverage::Grid grid, coverage::Density density,
+                         std::vector<coverage::Obstacle> obstacles,
+                         const std::string& obstacles_path);
+// Throws ScenarioError "<camera_path>.position: inside <obstacles_path>[k]".
+void check_outside_obstacles(const coverage::Camera& camera, const std::string& camera_path,
+                             std::span<const coverage::Obstacle> obstacles,
+                             const std::string& obstacles_path);
 coverage::Model parse_model(const nlohmann::json& j, const std::string& path,
                             coverage::SensingParams& defaults);
 coverage::Density parse_density(const nlohmann::json& j, const std::string& path, int dim);
