@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "ptzcov/coverage/centroid.hpp"
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/coverage/quality.hpp"
 
 namespace ptzcov::test {
@@ -31,7 +32,24 @@ RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& o) {
     gs.weight = 10.0 * u01(rng);
     density.gaussians.push_back(gs);
   }
-  RandomScenario s{coverage::Site(grid, density), {o.sensing, 0.01}, {}};
+  std::vector<coverage::Obstacle> boxes;
+  for (int b = 0; b < o.obstacles; ++b) {
+    coverage::Obstacle box{Eigen::VectorXd(d), Eigen::VectorXd(d)};
+    for (int k = 0; k < d; ++k) {
+      const double extent = hi[k] - lo[k];
+      double a = lo[k] + extent * (0.15 + 0.6 * u01(rng));
+      double size = extent * (0.02 + 0.2 * u01(rng));
+      if (k == b % d && b % 3 == 1) size = 0.0;  // a wall of no thickness
+      if (b % 3 == 2) {                          // snap the lower face onto a row of cell centres
+        const double dx = extent / o.resolution;
+        a = grid.centre(k, static_cast<std::int64_t>((a - lo[k]) / dx));
+      }
+      box.min[k] = a;
+      box.max[k] = std::min(a + size, lo[k] + 0.85 * extent);
+    }
+    boxes.push_back(box);
+  }
+  RandomScenario s{coverage::Site(grid, density, boxes), {o.sensing, 0.01}, {}};
   for (int i = 0; i < o.cameras; ++i) {
     Camera c;
     // On a random face, looking at a random interior point.
@@ -72,6 +90,7 @@ coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage
     double best_q = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < m; ++i) {
       if (!coverage::sees(cameras[i], model.sensing, x)) continue;
+      if (!coverage::clear_line_of_sight(site.obstacles(), cameras[i].position, x)) continue;
       const double q = coverage::quality(cameras[i], model.sensing, x);
       if (q > best_q) best_q = q, best = static_cast<int>(i);
     }

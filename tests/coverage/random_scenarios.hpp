@@ -27,13 +27,17 @@ struct RandomOptions {
   int resolution = 80;  // cells per axis (3-D: per axis too)
   int cameras = 3;
   bool heterogeneous = true;  // per-camera R, kappa, sigma, lambda
+  // Boxes in the middle of the site (cameras stay on its faces, outside every box); some are
+  // zero-thickness walls and some have faces on cell centres, the closed boundary's hard case.
+  int obstacles = 0;
 };
 
 // Cameras on the box's faces looking inwards, random half-angles in [8, 45] degrees,
 // a base plus 1-3 Gaussians.
 RandomScenario random_scenario(std::uint64_t seed, const RandomOptions& options);
 
-// The diagram by definition: every cell, every camera, scalar code from quality.hpp.
+// The diagram by definition: every cell, every camera, scalar code from quality.hpp and
+// obstacle.hpp (a camera sees a cell only along a clear line of sight).
 coverage::Diagram brute_force_diagram(const coverage::Site& site, const coverage::Model& model,
                                       const std::vector<coverage::Camera>& cameras);
 

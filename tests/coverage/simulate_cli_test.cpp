@@ -111,7 +111,45 @@ TEST_P(SimulateCliBadInput, OneLineNamingTheFieldExitTwoNoStdout) {
   EXPECT_NE(r.err.find(bad.field), std::string::npos) << r.err;
 }
 
+json box(double x0, double y0, double x1, double y1) {
+  return {{"min", {x0, y0}}, {"max", {x1, y1}}};
+}
+
 const BadInput kBadInputs[] = {
+    {"obstacles_not_a_list", [](json& j) { j["environment"]["obstacles"] = box(1, 1, 2, 2); },
+     "environment.obstacles: "},
+    {"obstacle_wrong_dimension",
+     [](json& j) {
+       j["environment"]["obstacles"] = {{{"min", {1, 1, 1}}, {"max", {2, 2}}}};
+     },
+     "environment.obstacles[0].min: "},
+    {"obstacle_min_above_max",
+     [](json& j) {
+       j["environment"]["obstacles"] = {box(1, 1, 2, 2), box(3, 4, 5, 3)};
+     },
+     "environment.obstacles[1].max[1]: must be >= min[1]"},
+    {"obstacle_not_finite",
+     [](json& j) {
+       j["environment"]["obstacles"] = {box(1, 1, 2, 2)};
+       j["environment"]["obstacles"][0]["max"][0] = "inf";
+     },
+     "environment.obstacles[0].max[0]: "},
+    {"obstacle_unknown_field",
+     [](json& j) {
+       j["environment"]["obstacles"] = {box(1, 1, 2, 2)};
+       j["environment"]["obstacles"][0]["height"] = 2;
+     },
+     "environment.obstacles[0].height: "},
+    {"camera_inside_obstacle",
+     [](json& j) {
+       j["environment"]["obstacles"] = {box(4, 4, 5, 5), box(9, -1, 11, 1)};
+     },
+     "cameras[1].position: inside environment.obstacles[1]"},
+    {"obstacles_cover_every_cell",
+     [](json& j) {
+       j["environment"]["obstacles"] = {box(0.01, 0.01, 9.99, 5), box(0.01, 5, 9.99, 9.99)};
+     },
+     "environment.obstacles: cover every cell centre"},
     {"missing_model", [](json& j) { j.erase("model"); }, "model: missing"},
     {"mistyped_R", [](json& j) { j["model"]["R"] = "seven"; }, "model.R: expected a number"},
     {"unknown_sensing", [](json& j) { j["model"]["sensing"] = "fisheye"; }, "model.sensing"},
