@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ptzcov/coverage/quality.hpp"
+#include "ptzcov/coverage/sight.hpp"
 
 namespace ptzcov::render {
 namespace {
@@ -122,6 +123,81 @@ void shade(cv::Mat& img, const View& view, const Site& site, const Columns& cols
   }
 }
 
+// Obstacles' fill: darker the taller (in 3-D), so that a pillar stands apart from a low shelf.
+cv::Vec3b obstacle_fill(const Site& site, const coverage::Obstacle& box) {
+  const auto& g = site.grid();
+  double t = 1.0;
+  if (g.dim() == 3) t = std::clamp((box.max[2] - g.min()[2]) / (g.max()[2] - g.min()[2]), 0.0, 1.0);
+  const auto grey = static_cast<unsigned char>(150.0 - 80.0 * t);
+  return {grey, grey, grey};
+}
+
+// The shadows the boxes cast on each camera's cell: per (x, y) column, bit i when camera i would
+// own the column on the same site without obstacles while boxes hide most of what its field of
+// view reaches in the column (weighted by the density; in 2-D the column is one cell).
+std::vector<std::uint32_t> shadows(coverage::Engine& engine, const Site& site,
+                                   const coverage::Model& model, std::span<const Camera> cameras) {
+  const auto& g = site.grid();
+  const auto& res = g.resolution();
+  const auto n = static_cast<std::size_t>(std::int64_t{res[0]} * res[1]);
+  std::vector<std::uint32_t> mask(n, 0);
+  if (site.obstacles().empty()) return mask;
+  const Site open(g, site.density());
+  const coverage::Diagram free = engine.diagram(open, model, cameras, {.raster = true});
+  const Columns open_cols = columns(open, *free.raster, cameras.size());
+  std::vector<Eigen::VectorXd> positions;
+  for (const Camera& c : cameras) positions.push_back(c.position);
+  const std::vector<coverage::SightSet> sight = engine.sight_sets(site, positions);
+  const std::int64_t nz = g.dim() == 3 ? res[2] : 1;
+  for (std::size_t col = 0; col < n; ++col) {
+    const std::int32_t owner = open_cols.owner[col];
+    if (owner < 0 || owner >= 32) continue;
+    const Camera& cam = cameras[static_cast<std::size_t>(owner)];
+    double hidden = 0.0, seen = 0.0;
+    for (std::int64_t k = 0; k < nz; ++k) {
+      const std::int64_t flat = k * static_cast<std::int64_t>(n) + static_cast<std::int64_t>(col);
+      const double w = open.weights()[static_cast<std::size_t>(flat)] + 1e-300;
+      if (site.weights()[static_cast<std::size_t>(flat)] == 0.0 &&
+          open.weights()[static_cast<std::size_t>(flat)] > 0.0) {
+        continue;  // inside a box: drawn as the box
+      }
+      if (!coverage::sees(cam, model.sensing, g.centre(flat))) continue;
+      (sight[static_cast<std::size_t>(owner)].sees(flat) ? seen : hidden) += w;
+    }
+    if (hidden > seen) mask[col] |= 1u << owner;
+  }
+  return mask;
+}
+
+// Hatching in each occluded camera's colour over the columns it would see but for a box, then
+// the boxes themselves, outlined.
+void draw_obstacles(cv::Mat& img, const View& view, const Site& site, const Columns& cols,
+                    const std::vector<std::uint32_t>& shadow) {
+  const double dx = site.grid().spacing(0), dy = site.grid().spacing(1);
+  for (int py = 0; py < view.height; ++py) {
+    for (int pxl = 0; pxl < view.width; ++pxl) {
+      const double x = (pxl + 0.5) / view.scale;
+      const double y = (view.height - py - 0.5) / view.scale;
+      const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>(x / dx), 0, cols.nx - 1);
+      const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>(y / dy), 0, cols.ny - 1);
+      const std::uint32_t m = shadow[static_cast<std::size_t>(iy * cols.nx + ix)];
+      if (m == 0) continue;
+      // One hatch direction phase per camera, so overlapping shadows stay apart.
+      for (std::size_t i = 0; i < 32; ++i) {
+        if ((m >> i & 1u) && (pxl + py + 3 * static_cast<int>(i)) % 9 < 2) {
+          img.at<cv::Vec3b>(kMargin + py, kMargin + pxl) = colour(i);
+        }
+      }
+    }
+  }
+  for (const coverage::Obstacle& box : site.obstacles()) {
+    const cv::Point a = view.ipx(box.min[0], box.max[1]);
+    const cv::Point b = view.ipx(box.max[0], box.min[1]);
+    cv::rectangle(img, a, b, scalar(obstacle_fill(site, box)), cv::FILLED);
+    cv::rectangle(img, a, b, cv::Scalar(25, 25, 25), a.x == b.x || a.y == b.y ? 2 : 1);
+  }
+}
+
 // The field of view's outline: a circular sector in 2-D; in 3-D the projection, seen from above,
 // of the cone cut by the floor (z = min) or by the effective range.
 std::vector<cv::Point> field_of_view(const View& view, const Site& site, const Camera& cam,
@@ -177,7 +253,9 @@ cv::Mat draw(coverage::Engine& engine, const Site& site, const coverage::Model& 
               cv::Scalar(255, 255, 255));
 
   const coverage::Diagram diagram = engine.diagram(site, model, cameras, {.raster = true});
-  shade(img, view, site, columns(site, *diagram.raster, cameras.size()));
+  const Columns cols = columns(site, *diagram.raster, cameras.size());
+  shade(img, view, site, cols);
+  draw_obstacles(img, view, site, cols, shadows(engine, site, model, cameras));
   // Draw everything else clipped to the environment.
   cv::Mat inner = img(cv::Rect(kMargin, kMargin, view.width, view.height));
   const View local{view.x0, view.y0, view.scale, view.width, view.height};

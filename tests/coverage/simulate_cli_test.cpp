@@ -242,6 +242,40 @@ TEST(SimulateCli, RejectsBadOptions) {
   }
 }
 
+// Obstacles are drawn filled, and the part of a camera's cell a box hides is hatched in the
+// camera's colour: behind the wall stub at x = 7 .. 7.2, seen from c1 at the origin.
+TEST(SimulateCli, RendersObstaclesAndTheShadowsTheyCast) {
+  const std::string boxed =
+      std::string(PTZCOV_SOURCE_DIR) + "/tests/coverage/obstacles/room2d_limited.json";
+  json open = json::parse(slurp(boxed));
+  open["environment"].erase("obstacles");
+  const std::string open_path = write_scenario("room2d_open.json", open.dump());
+  const auto red_behind_wall = [&](const std::string& scenario, cv::Vec3b& box_centre) {
+    const std::string png = (scratch() / (fs::path(scenario).stem().string() + ".png")).string();
+    const Outcome r = run({scenario, "--iterations", "0", "--render", png});
+    EXPECT_EQ(r.code, 0) << r.err;
+    const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
+    EXPECT_FALSE(img.empty());
+    // 800 px over 10 m, a 24 px margin, y up: world (x, y) is pixel (24 + 80 x, 824 - 80 y).
+    const auto at = [&](double x, double y) {
+      return cv::Point(static_cast<int>(24 + 80 * x), static_cast<int>(824 - 80 * y));
+    };
+    box_centre = img.at<cv::Vec3b>(at(4.5, 5.0));
+    int red = 0;
+    for (int y = at(0, 3.4).y; y < at(0, 1.0).y; ++y)
+      for (int x = at(7.5, 0).x; x < at(9.3, 0).x; ++x)
+        red += img.at<cv::Vec3b>(y, x) == cv::Vec3b(40, 40, 220);
+    return red;
+  };
+  cv::Vec3b open_centre, boxed_centre;
+  const int open_red = red_behind_wall(open_path, open_centre);
+  const int boxed_red = red_behind_wall(boxed, boxed_centre);
+  EXPECT_EQ(boxed_centre, cv::Vec3b(70, 70, 70));  // the pillar's fill
+  EXPECT_NE(open_centre, cv::Vec3b(70, 70, 70));
+  EXPECT_GT(boxed_red, 2000);
+  EXPECT_GT(boxed_red, 4 * open_red + 500) << "open " << open_red;
+}
+
 // What a camsim scene's camera can reach, read straight from its JSON (degrees): the lens's
 // half-angles and, for the level mounts these tests use, pan about z from +x and tilt as the
 // elevation.
