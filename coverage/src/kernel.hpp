@@ -9,6 +9,7 @@
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/sight.hpp"
 #include "ptzcov/coverage/site.hpp"
+#include "lanes.hpp"
 
 // No clones under the sanitizers: the clones' ifunc resolvers run while the dynamic loader
 // relocates the program, before the sanitizer's runtime is up, and instrumented they crash there
@@ -35,7 +36,8 @@ struct KernelCamera {
   double inv_R = 1.0;
   double a_coef = 0.0;  // lambda / ((lambda + 1) R)
   double lambda = 0.0;
-  int lambda_int = -1;  // lambda as a small integer, or -1
+  int lambda_int = -1;       // lambda as a small integer, or -1
+  bool lambda_half = false;  // lambda is lambda_int + 1/2: (r/R)^lambda_int sqrt(r/R)
 };
 
 KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing);
@@ -55,11 +57,26 @@ struct IndexRange {
   std::int64_t lo = 0;
   std::int64_t hi = 0;
 };
+// One camera's lane-wise partial sums over one row, and the first vector not yet summed.
+// Plain arrays, not vector types: a std::vector of over-aligned elements is not reliably
+// aligned here, and the vector types' aligned moves fault on it.
+struct LaneSums {
+  double mass[kLanes]{}, v0[kLanes]{}, v1[kLanes]{}, v2[kLanes]{}, aperture[kLanes]{},
+      coverage[kLanes]{};
+  std::int64_t cells[kLanes]{};
+  double t_mass = 0, t_v0 = 0, t_v1 = 0, t_v2 = 0, t_ap = 0, t_cov = 0;  // one-lane tail
+  std::int64_t t_cells = 0;
+  std::int64_t next = 0;
+};
+
 // Row buffers, kept per thread across passes so that no pass allocates or clears memory.
 struct RowScratch {
-  std::vector<double> best_q, best_r, best_s, best_f, r, s, f;
+  // r, s, f, inv: one camera's distance, perspective, resolution factor and 1 / r per cell;
+  // best_*: the same of the best camera so far (best_r only in the limited model).
+  std::vector<double> best_q, best_r, best_s, best_f, best_inv, r, s, f, inv;
   std::vector<std::int64_t> owner;
-  std::vector<IndexRange> ranges;
+  std::vector<IndexRange> ranges;  // per camera: its candidate cells in the row
+  std::vector<LaneSums> lanes;     // per camera: its partial sums of the row
   void reserve(std::size_t nx, std::size_t cameras);
 };
 

@@ -76,11 +76,12 @@ void cone_interval(const RowCone& rc, double& lo, double& hi) {
 void RowScratch::reserve(std::size_t nx, std::size_t cameras) {
   // Growing only: contents left from earlier rows are never read before being written, except
   // in lanes that the kernel's selects discard.
-  for (auto* v : {&best_q, &best_r, &best_s, &best_f, &r, &s, &f}) {
+  for (auto* v : {&best_q, &best_r, &best_s, &best_f, &best_inv, &r, &s, &f, &inv}) {
     if (v->size() < nx) v->resize(nx);
   }
   if (owner.size() < nx) owner.resize(nx);
   if (ranges.size() < cameras) ranges.resize(cameras);
+  if (lanes.size() < cameras) lanes.resize(cameras);
 }
 
 KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
@@ -103,8 +104,14 @@ KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
     k.scale = (p.lambda + 1.0) / (1.0 - k.c);
     k.a_coef = p.lambda / ((p.lambda + 1.0) * p.R);
     k.rmax = range_limit(camera, sensing);
-    if (p.lambda == std::floor(p.lambda) && p.lambda <= 4.0)
+    if (p.lambda == std::floor(p.lambda) && p.lambda <= 4.0) {
       k.lambda_int = static_cast<int>(p.lambda);
+    } else if (p.lambda - 0.5 == std::floor(p.lambda - 0.5) && p.lambda <= 4.5) {
+      // Half-integer exponents (1.5 is common for a softer range) as powers times a square
+      // root, which vectorises where pow does not: pow is most of an iteration's time otherwise.
+      k.lambda_int = static_cast<int>(p.lambda - 0.5);
+      k.lambda_half = true;
+    }
   }
   return k;
 }

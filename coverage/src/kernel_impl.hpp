@@ -16,6 +16,39 @@ namespace ptzcov::coverage::detail {
 // rho = (r / R)^lambda into `out`; small integer exponents (the common case) stay vectorisable.
 [[gnu::always_inline]] inline void resolution_power(const KernelCamera& k, const double* r,
                                                     double* out, std::int64_t a, std::int64_t b) {
+  if (k.lambda_half) {
+    // x^(n + 1/2) as sqrt(x) times x^n; each case a loop of its own, so each vectorises.
+    switch (k.lambda_int) {
+      case 0:
+        for (std::int64_t j = a; j < b; ++j) out[j] = std::sqrt(r[j] * k.inv_R);
+        return;
+      case 1:
+        for (std::int64_t j = a; j < b; ++j) {
+          const double x = r[j] * k.inv_R;
+          out[j] = x * std::sqrt(x);
+        }
+        return;
+      case 2:
+        for (std::int64_t j = a; j < b; ++j) {
+          const double x = r[j] * k.inv_R;
+          out[j] = x * x * std::sqrt(x);
+        }
+        return;
+      case 3:
+        for (std::int64_t j = a; j < b; ++j) {
+          const double x = r[j] * k.inv_R;
+          out[j] = x * x * x * std::sqrt(x);
+        }
+        return;
+      default:
+        for (std::int64_t j = a; j < b; ++j) {
+          const double x = r[j] * k.inv_R;
+          const double x2 = x * x;
+          out[j] = x2 * x2 * std::sqrt(x);
+        }
+        return;
+    }
+  }
   switch (k.lambda_int) {
     case 0:
       for (std::int64_t j = a; j < b; ++j) out[j] = 1.0;
@@ -53,9 +86,10 @@ namespace ptzcov::coverage::detail {
 // greater: ties go to the camera listed first. Visibility enters as selects, not branches.
 template <Sensing kSensing>
 [[gnu::always_inline]] inline void blend_best(const KernelCamera& k, const double* r,
-                                              const double* s, const double* f, std::int64_t cam,
-                                              std::int64_t a, std::int64_t b, double* best_q,
-                                              double* best_r, double* best_s, double* best_f,
+                                              const double* s, const double* f, const double* inv,
+                                              std::int64_t cam, std::int64_t a, std::int64_t b,
+                                              double* best_q, double* best_r, double* best_s,
+                                              double* best_f, double* best_inv,
                                               std::int64_t* owner) {
   constexpr bool limited = kSensing == Sensing::kLimited;
   constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
@@ -71,9 +105,12 @@ template <Sensing kSensing>
     const vdouble old = load(best_q + j);
     const vint64 take = q > old;
     store(best_q + j, take ? q : old);
-    store(best_r + j, take ? rj : load(best_r + j));
-    if constexpr (limited) store(best_s + j, take ? sj : load(best_s + j));  // only (18c) needs s
+    if constexpr (limited) {  // only (18) needs r and s once the owner is known
+      store(best_r + j, take ? rj : load(best_r + j));
+      store(best_s + j, take ? sj : load(best_s + j));
+    }
     store(best_f + j, take ? fj : load(best_f + j));
+    store(best_inv + j, take ? load(inv + j) : load(best_inv + j));
     store(owner + j, take ? index : load(owner + j));
   }
   for (; j < b; ++j) {  // the same operations, one lane
@@ -83,38 +120,49 @@ template <Sensing kSensing>
     if constexpr (limited) q = r[j] <= k.rmax ? q : kNotSeen;
     if (q > best_q[j]) {
       best_q[j] = q;
-      best_r[j] = r[j];
-      if constexpr (limited) best_s[j] = s[j];
+      if constexpr (limited) best_r[j] = r[j], best_s[j] = s[j];
       best_f[j] = f[j];
+      best_inv[j] = inv[j];
       owner[j] = cam;
     }
   }
 }
 
-// Adds one row's cells owned by camera `cam` to its sums: mass, the perspective vector, the
-// limited model's aperture integral, its share of H and the cell count. Lane-wise partial sums
-// in a fixed order, so the result does not depend on the ISA.
+// Adds one run [a, b) of a row's cells, all owned by camera `cam`, to the camera's lane-wise
+// partial sums of the row: mass, the perspective vector, the limited model's aperture integral,
+// its share of H and the cell count. Vectors are aligned on the camera's candidate range.lo and
+// each is summed once (lanes.next), in increasing order, and the vectors skipped between runs
+// own no lane: the partial sums are those of one pass over the whole range, bit for bit, at the
+// cost of the cells owned instead of every camera's whole range.
 template <int D, Sensing kSensing>
-[[gnu::always_inline]] inline void accumulate_owned(const KernelCamera& k, std::int64_t cam,
-                                                    IndexRange range, double y, double z,
-                                                    const double* xs, const double* w,
-                                                    const double* best_q, const double* best_r,
-                                                    const double* best_s, const double* best_f,
-                                                    const std::int64_t* owner, CellSums& sum) {
+[[gnu::always_inline]] inline void accumulate_run(const KernelCamera& k, std::int64_t cam,
+                                                  IndexRange range, std::int64_t a, std::int64_t b,
+                                                  double y, double z, const double* xs,
+                                                  const double* w, const RowScratch& scratch,
+                                                  LaneSums& lanes) {
   constexpr bool limited = kSensing == Sensing::kLimited;
+  const double* best_q = scratch.best_q.data();
+  const double* best_r = scratch.best_r.data();
+  const double* best_s = scratch.best_s.data();
+  const double* best_f = scratch.best_f.data();
+  const double* best_inv = scratch.best_inv.data();
+  const std::int64_t* owner = scratch.owner.data();
   const vdouble zero{}, one = broadcast(1.0), px = broadcast(k.p[0]), c = broadcast(k.c);
   const vdouble a_coef = broadcast(k.a_coef);
   const vdouble dy = broadcast(y - k.p[1]), dz = broadcast(D == 3 ? z - k.p[2] : 0.0);
   const vint64 index = broadcast(cam);
-  vdouble mass{}, v0{}, v1{}, v2{}, aperture{}, coverage{};
-  vint64 cells{};
-  std::int64_t j = range.lo;
-  for (; j + kLanes <= range.hi; j += kLanes) {
+  vdouble mass = load(lanes.mass), v0 = load(lanes.v0), v1 = load(lanes.v1), v2 = load(lanes.v2);
+  vdouble aperture = load(lanes.aperture), coverage = load(lanes.coverage);
+  vint64 cells = load(lanes.cells);
+  const std::int64_t vector_end = range.lo + (range.hi - range.lo) / kLanes * kLanes;
+  std::int64_t j = std::max(lanes.next, range.lo + (a - range.lo) / kLanes * kLanes);
+  for (; j < vector_end && j < b; j += kLanes) {
     const vint64 own = load(owner + j) == index;
     // Lanes this camera does not own may hold any finite or infinite leftovers: every term is
     // selected, never multiplied by a zero mask.
-    const vdouble r = load(best_r + j);
-    const vdouble inv = one / (own ? r : one);
+    const vdouble r = limited ? load(best_r + j) : zero;
+    // 1 / r as the camera's pass computed it: the same bits as dividing here, without the cost.
+    const vdouble inv = load(best_inv + j);
     const vdouble wf = own ? load(w + j) * load(best_f + j) : zero;
     const vdouble along = limited ? (c - a_coef * r) * wf : wf;
     mass += wf;
@@ -126,34 +174,73 @@ template <int D, Sensing kSensing>
     coverage += own ? load(w + j) * load(best_q + j) : zero;
     cells -= own;  // a true lane is -1
   }
-  double t_mass = 0, t_v0 = 0, t_v1 = 0, t_v2 = 0, t_ap = 0, t_cov = 0;
-  std::int64_t t_cells = 0;
-  for (; j < range.hi; ++j) {  // the same terms, one lane
-    if (owner[j] != cam) continue;
-    const double r = best_r[j], inv = 1.0 / r;
+  lanes.next = std::max(lanes.next, j);
+  store(lanes.mass, mass), store(lanes.v0, v0), store(lanes.v1, v1), store(lanes.v2, v2);
+  store(lanes.aperture, aperture), store(lanes.coverage, coverage), store(lanes.cells, cells);
+  for (j = std::max(vector_end, a); j < b; ++j) {  // the same terms, one lane
+    const double r = limited ? best_r[j] : 0.0, inv = best_inv[j];
     const double wf = w[j] * best_f[j];
     const double along = limited ? (k.c - k.a_coef * r) * wf : wf;
-    t_mass += wf;
-    t_v0 += (xs[j] - k.p[0]) * inv * along;
-    t_v1 += (y - k.p[1]) * inv * along;
-    if constexpr (D == 3) t_v2 += (z - k.p[2]) * inv * along;
-    if constexpr (limited) t_ap += (1.0 - best_s[j]) * (1.0 - k.a_coef * r) * wf;
-    t_cov += w[j] * best_q[j];
-    ++t_cells;
+    lanes.t_mass += wf;
+    lanes.t_v0 += (xs[j] - k.p[0]) * inv * along;
+    lanes.t_v1 += (y - k.p[1]) * inv * along;
+    if constexpr (D == 3) lanes.t_v2 += (z - k.p[2]) * inv * along;
+    if constexpr (limited) lanes.t_ap += (1.0 - best_s[j]) * (1.0 - k.a_coef * r) * wf;
+    lanes.t_cov += w[j] * best_q[j];
+    ++lanes.t_cells;
   }
-  const auto reduce = [](vdouble v, double tail) {
+}
+
+// The row's partial sums of one camera into its cell sums, lanes after the one-lane tail.
+template <int D, Sensing kSensing>
+[[gnu::always_inline]] inline void add_row_sums(const LaneSums& lanes, CellSums& sum) {
+  const auto reduce = [](const double* v, double tail) {
     double total = tail;
     for (int lane = 0; lane < kLanes; ++lane) total += v[lane];
     return total;
   };
-  sum.mass += reduce(mass, t_mass);
-  sum.vec[0] += reduce(v0, t_v0);
-  sum.vec[1] += reduce(v1, t_v1);
-  if constexpr (D == 3) sum.vec[2] += reduce(v2, t_v2);
-  if constexpr (limited) sum.aperture += reduce(aperture, t_ap);
-  sum.coverage += reduce(coverage, t_cov);
-  for (int lane = 0; lane < kLanes; ++lane) t_cells += cells[lane];
-  sum.cells += t_cells;
+  sum.mass += reduce(lanes.mass, lanes.t_mass);
+  sum.vec[0] += reduce(lanes.v0, lanes.t_v0);
+  sum.vec[1] += reduce(lanes.v1, lanes.t_v1);
+  if constexpr (D == 3) sum.vec[2] += reduce(lanes.v2, lanes.t_v2);
+  if constexpr (kSensing == Sensing::kLimited) sum.aperture += reduce(lanes.aperture, lanes.t_ap);
+  sum.coverage += reduce(lanes.coverage, lanes.t_cov);
+  std::int64_t cells = lanes.t_cells;
+  for (int lane = 0; lane < kLanes; ++lane) cells += lanes.cells[lane];
+  sum.cells += cells;
+}
+
+// Camera `cam`'s terms on cells [a, b) of a row (whose squared distance from the camera off the
+// x axis is rho2, and whose v . d off the x axis is byz), blended into the row's best.
+template <Sensing kSensing>
+[[gnu::always_inline]] inline void visit_cells(const KernelCamera& k, std::int64_t cam,
+                                               const double* __restrict xs, double rho2, double byz,
+                                               std::int64_t a, std::int64_t b,
+                                               RowScratch& scratch) {
+  constexpr bool limited = kSensing == Sensing::kLimited;
+  // Distinct buffers: without the promise the vectoriser needs more run-time overlap checks
+  // than it allows and leaves the loop (and its exp) scalar, at twice the cost.
+  double* __restrict rp = scratch.r.data();
+  double* __restrict sp = scratch.s.data();
+  double* __restrict fp = scratch.f.data();
+  double* __restrict ip = scratch.inv.data();
+  for (std::int64_t j = a; j < b; ++j) {
+    const double d0 = xs[j] - k.p[0];
+    const double rr = std::sqrt(d0 * d0 + rho2);
+    // u := 0 at the camera (footnote 2); the guard keeps the division free of traps.
+    const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
+    rp[j] = rr;
+    ip[j] = inv;
+    sp[j] = (d0 * k.v[0] + byz) * inv;
+    if constexpr (!limited) {  // in the same pass: r is still in a register
+      const double t = rr - k.R;
+      fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
+    }
+  }
+  if constexpr (limited) resolution_power(k, rp, fp, a, b);
+  blend_best<kSensing>(k, rp, sp, fp, ip, cam, a, b, scratch.best_q.data(), scratch.best_r.data(),
+                       scratch.best_s.data(), scratch.best_f.data(), scratch.best_inv.data(),
+                       scratch.owner.data());
 }
 
 // The smallest range holding every cell of `range` that a row's sight runs keep.
@@ -183,13 +270,12 @@ template <int D, Sensing kSensing>
   const double x_min = site.grid().min()[0];
   const double dx = site.grid().spacing(0);
   const double* weights = site.weights().data();
-  constexpr bool limited = kSensing == Sensing::kLimited;
   constexpr double kNotSeen = -std::numeric_limits<double>::infinity();
   const std::size_t m = in.cameras.size();
 
   const bool occluded = !in.sight.empty();
   scratch.reserve(static_cast<std::size_t>(nx), m);
-  auto& [best_q, best_r, best_s, best_f, r, s, f, owner, ranges] = scratch;
+  auto& [best_q, best_r, best_s, best_f, best_inv, r, s, f, inv, owner, ranges, lanes] = scratch;
 
   for (std::int64_t row = row_begin; row < row_end; ++row) {
     const std::int64_t iy = row % ny;
@@ -218,28 +304,9 @@ template <int D, Sensing kSensing>
       const double dz = D == 3 ? z - k.p[2] : 0.0;
       const double rho2 = dy * dy + dz * dz;
       const double byz = dy * k.v[1] + (D == 3 ? dz * k.v[2] : 0.0);
-      double* rp = r.data();
-      double* sp = s.data();
-      double* fp = f.data();
-      const auto visit = [&](std::int64_t va, std::int64_t vb) {
-        for (std::int64_t j = va; j < vb; ++j) {
-          const double d0 = xs[static_cast<std::size_t>(j)] - k.p[0];
-          const double rr = std::sqrt(d0 * d0 + rho2);
-          // u := 0 at the camera (footnote 2); the guard keeps the division free of traps.
-          const double inv = rr > 0.0 ? 1.0 / (rr > 0.0 ? rr : 1.0) : 0.0;
-          rp[j] = rr;
-          sp[j] = (d0 * k.v[0] + byz) * inv;
-          if constexpr (!limited) {  // in the same pass: r is still in a register
-            const double t = rr - k.R;
-            fp[j] = exp_nonpositive(-(t * t) * k.inv_two_sigma2);
-          }
-        }
-        if constexpr (limited) resolution_power(k, rp, fp, va, vb);
-        blend_best<kSensing>(k, rp, sp, fp, static_cast<std::int64_t>(i), va, vb, best_q.data(),
-                             best_r.data(), best_s.data(), best_f.data(), owner.data());
-      };
+      const auto cam = static_cast<std::int64_t>(i);
       if (!occluded) {
-        visit(a, b);
+        visit_cells<kSensing>(k, cam, xs.data(), rho2, byz, a, b, scratch);
         continue;
       }
       // Only the cells in sight: the others keep whatever camera saw them before, or nobody.
@@ -247,16 +314,28 @@ template <int D, Sensing kSensing>
       for (std::size_t u = 0; u + 1 < runs.size(); u += 2) {
         const std::int64_t va = std::max<std::int64_t>(a, runs[u]);
         const std::int64_t vb = std::min<std::int64_t>(b, runs[u + 1]);
-        if (va < vb) visit(va, vb);
+        if (va < vb) visit_cells<kSensing>(k, cam, xs.data(), rho2, byz, va, vb, scratch);
       }
     }
 
+    // The row's owners come in runs; each run is summed for its owner alone. With wide,
+    // overlapping cones a camera's candidate range is several times what it ends up owning,
+    // and summing every camera over its whole range was most of the work.
+    for (std::size_t i = 0; i < m; ++i) lanes[i] = LaneSums{.next = ranges[i].lo};
     const std::int64_t row_offset = row * nx;
+    for (std::int64_t j = lo; j < hi;) {
+      const std::int64_t o = owner[static_cast<std::size_t>(j)];
+      std::int64_t end = j + 1;
+      while (end < hi && owner[static_cast<std::size_t>(end)] == o) ++end;
+      if (o >= 0) {
+        const auto io = static_cast<std::size_t>(o);
+        accumulate_run<D, kSensing>(in.cameras[io], o, ranges[io], j, end, y, z, xs.data(),
+                                    weights + row_offset, scratch, lanes[io]);
+      }
+      j = end;
+    }
     for (std::size_t i = 0; i < m; ++i) {
-      if (ranges[i].lo >= ranges[i].hi) continue;  // a camera owns only cells it sees
-      accumulate_owned<D, kSensing>(in.cameras[i], static_cast<std::int64_t>(i), ranges[i], y, z,
-                                    xs.data(), weights + row_offset, best_q.data(), best_r.data(),
-                                    best_s.data(), best_f.data(), owner.data(), sums[i]);
+      if (ranges[i].lo < ranges[i].hi) add_row_sums<D, kSensing>(lanes[i], sums[i]);
     }
     if (in.raster != nullptr) {
       for (std::int64_t j = lo; j < hi; ++j) {

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "lanes.hpp"
+
 namespace ptzcov::coverage::detail {
 
-// Four lanes: one AVX2 register, or two SSE2 registers in the baseline build.
-inline constexpr int kLanes = 4;
 
 using vdouble = double __attribute__((vector_size(kLanes * sizeof(double))));
 using vint64 = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
