@@ -82,6 +82,8 @@ coverage::PanTiltLimit parse_pan_tilt(f::Object pt, int dim) {
   return limit;
 }
 
+}  // namespace
+
 coverage::CameraLimits parse_limits(f::Object j, int dim) {
   coverage::CameraLimits limits;
   if (const json* h = j.find("half_angle_deg")) {
@@ -96,8 +98,6 @@ coverage::CameraLimits parse_limits(f::Object j, int dim) {
   j.finish();
   return limits;
 }
-
-}  // namespace
 
 std::vector<coverage::Obstacle> parse_obstacles(const json& doc, const std::string& path, int dim) {
   const json& list = f::array(doc, path);

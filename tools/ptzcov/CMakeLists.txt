@@ -1,7 +1,13 @@
-# ptzcov: the companion CLI (simulate, render; probe and camsim from the drivers; detect
+# ptzcov: the companion CLI (simulate, render, plan; probe and camsim from the drivers; detect
 # from vision).
-add_executable(ptzcov main.cpp simulate.cpp probe.cpp camsim.cpp detect.cpp)
-target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_cli_args ptzcov_scenario ptzcov_render
+
+# The placement planner ptzcov plan runs, a library so that tests score subsets with it.
+add_library(ptzcov_planner STATIC planner.cpp)
+target_include_directories(ptzcov_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ptzcov_planner PUBLIC ptzcov_coverage ptzcov_scenario PRIVATE ptzcov_flags)
+
+add_executable(ptzcov main.cpp simulate.cpp plan.cpp probe.cpp camsim.cpp detect.cpp)
+target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_cli_args ptzcov_scenario ptzcov_planner ptzcov_render
                                      ptzcov_onvif ptzcov_vapix ptzcov_isapi ptzcov_camsim
                                      ptzcov_camera_model
                                      ptzcov_vision)

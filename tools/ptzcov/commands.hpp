@@ -7,6 +7,7 @@
 namespace ptzcov::cli {
 
 int run_simulate(Args args);
+int run_plan(Args args);    // tools/ptzcov/plan.cpp: choose camera mounts among candidates
 int run_camsim(Args args);  // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
 int run_probe(Args args);   // tools/ptzcov/probe.cpp: query one ONVIF camera
 int run_detect(Args args);  // tools/ptzcov/detect.cpp: AprilTags in image files

@@ -16,6 +16,8 @@ struct Command {
 constexpr Command kCommands[] = {
     {"simulate", ptzcov::cli::run_simulate,
      "run a coverage law offline on a scenario, print the trajectory, render PNGs"},
+    {"plan", ptzcov::cli::run_plan,
+     "choose N camera mounts among candidates by the converged H, with their poses"},
     {"camsim", ptzcov::cli::run_camsim, "serve a scene's simulated ONVIF PTZ cameras on loopback"},
     {"probe", ptzcov::cli::run_probe,
      "query one ONVIF camera: device, profiles, PTZ ranges, status"},

@@ -15,6 +15,10 @@
 #include "ptzcov/coverage/site.hpp"
 #include "ptzcov/fields/field_error.hpp"
 
+namespace ptzcov::fields {
+class Object;  // ptzcov/fields/reader.hpp
+}  // namespace ptzcov::fields
+
 namespace ptzcov::scenario {
 
 // A rejected input: `field` is a JSON path such as "cameras[2].direction".
@@ -61,6 +65,9 @@ void check_outside_obstacles(const coverage::Camera& camera, const std::string& 
 coverage::Model parse_model(const nlohmann::json& j, const std::string& path,
                             coverage::SensingParams& defaults);
 coverage::Density parse_density(const nlohmann::json& j, const std::string& path, int dim);
+// A camera's `limits` object (half_angle_deg, cone or pan_tilt), for readers of camera-like
+// objects that carry no direction yet (ptzcov plan's candidate mounts).
+coverage::CameraLimits parse_limits(fields::Object j, int dim);
 coverage::Camera parse_camera(const nlohmann::json& j, const std::string& path, int dim,
                               const coverage::SensingParams& defaults, bool allow_unknown,
                               std::string& id);
