@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,10 @@ double angle_between(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }
 
 std::string axis_range(const coverage::Grid& g, int d) {
-  return "[" + json(g.min()[d]).dump() + ", " + json(g.max()[d]).dump() + "]";
+  std::ostringstream out;
+  out.precision(10);
+  out << "[" << g.min()[d] << ", " << g.max()[d] << "]";
+  return out.str();
 }
 
 }  // namespace
