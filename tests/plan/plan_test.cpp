@@ -289,7 +289,11 @@ TEST(PlanCli, ShelvesLowerHAndSpreadTheMountsOverTheAisles) {
               << ", with shelves H=" << shelves["H"] << "\n";
   }
   // Three cameras, three aisles: each hot spot (the density's means) is seen by a chosen mount.
+  // (The README's table shows these two plans.)
   const json shelves = plan_of(example("plan_store.json"), 3);
+  EXPECT_EQ(ids(shelves["chosen"]), (std::set<std::string>{"sw", "e", "ne"}));
+  EXPECT_EQ(ids(plan_of(example("plan_store_empty.json"), 3)["chosen"]),
+            (std::set<std::string>{"sw", "s", "ne"}));
   const auto sc = scenario::parse_scenario_text(test::slurp(example("plan_store.json")));
   for (const auto& g : sc.site.density().gaussians) {
     bool seen = false;
