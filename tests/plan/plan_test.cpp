@@ -349,6 +349,16 @@ TEST(PlanCli, PrintsTheChosenMountsTheirPosesHTraceAndEvaluations) {
   EXPECT_EQ(g["H"].get<double>(), out["greedy_H"].get<double>());
 }
 
+TEST(PlanCli, RendersThePlannedSite) {
+  const fs::path png = scratch() / "store.png";
+  fs::remove(png);
+  const test::Outcome r =
+      run({example("plan_store.json"), "--candidates", example("plan_store_candidates.json"),
+           "--cameras", "2", "--render", png.string(), "--render-width", "300"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(test::slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+}
+
 // The scenario's cameras are installed ones: they stay in every evaluation, and the law moves
 // them too; the plan adds mounts around them.
 TEST(PlanCli, ScenarioCamerasAreInstalledAndKept) {
