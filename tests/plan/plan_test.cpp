@@ -258,6 +258,37 @@ TEST(PlanCli, HallIn3DWithAndWithoutAShelfWithinTwoPercentOfExhaustive) {
       {"3-D hall with a shelf", write("hall_shelf.json", hall(true)), candidates, 3});
 }
 
+// Mounts on pan/tilt heads and cones start within their limits and the law keeps them there.
+TEST(Planner, LimitedMountsStartAndStayWithinTheirLimits) {
+  Planning p(write("hall_limits.json", hall(true)),
+             write("hall_limits_candidates.json", hall_candidates()));
+  const int s2 = p.index_of("s2"), e = p.index_of("e");
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto check = [&](const coverage::Camera& cam, int which, const std::string& when) {
+    const Eigen::VectorXd& d = cam.direction;
+    if (which == s2) {  // forward +y, up +z (left is -x): pan [-80, 80], tilt [-80, 0]
+      EXPECT_LE(std::abs(std::atan2(-d[0], d[1]) * kDeg), 80 + 1e-9) << when;
+      EXPECT_LE(std::asin(d[2]) * kDeg, 1e-9) << when;
+      EXPECT_GE(std::asin(d[2]) * kDeg, -80 - 1e-9) << when;
+      EXPECT_GE(cam.half_angle * kDeg, 5 - 1e-9) << when;
+      EXPECT_LE(cam.half_angle * kDeg, 40 + 1e-9) << when;
+    } else {  // within 70 degrees of (-1, 0, -0.3)
+      const Eigen::Vector3d axis = Eigen::Vector3d(-1, 0, -0.3).normalized();
+      EXPECT_LE(std::acos(std::min(1.0, axis.dot(Eigen::Vector3d(d)))) * kDeg, 70 + 1e-9) << when;
+    }
+  };
+  const auto& c = p.scorer->candidates();
+  check(c[static_cast<std::size_t>(s2)].camera, s2, "s2 start");
+  check(c[static_cast<std::size_t>(e)].camera, e, "e start");
+  // s2's start half-angle is the middle of its limits; n2 keeps the one its file gives.
+  EXPECT_NEAR(c[static_cast<std::size_t>(s2)].camera.half_angle * kDeg, 22.5, 1e-12);
+  EXPECT_NEAR(c[static_cast<std::size_t>(p.index_of("n2"))].camera.half_angle * kDeg, 30, 1e-12);
+  const plan::Converged& r = p.scorer->score({s2, e});
+  ASSERT_EQ(r.cameras.size(), 2u);
+  check(r.cameras[0], std::min(s2, e), "converged");
+  check(r.cameras[1], std::max(s2, e), "converged");
+}
+
 // ---------------------------------------------------------------------------------------------
 // What the shelves change.
 
@@ -357,6 +388,19 @@ TEST(PlanCli, RendersThePlannedSite) {
            "--cameras", "2", "--render", png.string(), "--render-width", "300"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(test::slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+}
+
+TEST(PlanCli, OutputDoesNotDependOnTheThreads) {
+  const auto plan_with = [](const std::string& threads) {
+    const test::Outcome r =
+        run({example("plan_store.json"), "--candidates", example("plan_store_candidates.json"),
+             "--cameras", "3", "--threads", threads});
+    EXPECT_EQ(r.code, 0) << r.err;
+    json out = json::parse(r.out);
+    out.erase("seconds");
+    return out.dump();
+  };
+  EXPECT_EQ(plan_with("1"), plan_with("3"));
 }
 
 // The scenario's cameras are installed ones: they stay in every evaluation, and the law moves
