@@ -16,6 +16,7 @@ namespace {
 // Row chunks depend on the grid only, and their sums are added in chunk order, so the result is
 // bit-identical whatever the thread count or the order in which threads take chunks.
 constexpr std::int64_t kMaxChunks = 64;
+constexpr std::size_t kSightCacheEntries = 64;
 
 int resolve_threads(int requested) {
   if (requested > 0) return requested;
@@ -67,8 +68,8 @@ struct Engine::Workers {
 };
 
 // Sets are kept for the geometry of the last site seen; a different grid or obstacle list
-// starts afresh. Entries unused for a few diagrams go, so a trajectory of moving positions
-// (a planner trying mounts) does not grow the cache without bound.
+// starts afresh. Up to kSightCacheEntries positions are kept, least recently used going first,
+// so that a planner trying mounts in turn finds each again while memory stays bounded.
 struct Engine::SightCache {
   Eigen::VectorXd min, max;
   Eigen::VectorXi resolution;
@@ -110,9 +111,12 @@ struct Engine::SightCache {
     }
     return nullptr;
   }
-  void evict_stale(std::size_t keep_at_least) {
-    if (entries.size() <= keep_at_least) return;
-    std::erase_if(entries, [&](const Entry& e) { return e.last_use + 4 < clock; });
+  // Least recently used first, down to `keep` entries (never one this diagram uses).
+  void evict(std::size_t keep) {
+    if (entries.size() <= keep) return;
+    std::sort(entries.begin(), entries.end(),
+              [](const Entry& a, const Entry& b) { return a.last_use > b.last_use; });
+    entries.resize(keep);
   }
 };
 
@@ -174,7 +178,7 @@ std::vector<const SightSet*> Engine::sight_sets_for(const Site& site,
       missing.push_back(cameras[i].position);
     }
   }
-  cache.evict_stale(cameras.size() + missing.size());
+  cache.evict(std::max(kSightCacheEntries, cameras.size()) - missing.size());
   for (SightSet& set : sight_sets(site, missing)) {
     cache.entries.push_back({std::move(set), cache.clock});
   }

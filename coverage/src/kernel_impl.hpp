@@ -211,11 +211,13 @@ template <int D, Sensing kSensing>
 }
 
 // Camera `cam`'s terms on cells [a, b) of a row (whose squared distance from the camera off the
-// x axis is rho2, and whose v . d off the x axis is byz), blended into the row's best.
+// x axis is rho2, and whose v . d off the x axis is byz), blended into the row's best where the
+// camera has a clear line of sight: in `runs` (the row's sight runs), or everywhere when empty.
 template <Sensing kSensing>
 [[gnu::always_inline]] inline void visit_cells(const KernelCamera& k, std::int64_t cam,
                                                const double* __restrict xs, double rho2, double byz,
                                                std::int64_t a, std::int64_t b,
+                                               std::span<const std::int32_t> runs,
                                                RowScratch& scratch) {
   constexpr bool limited = kSensing == Sensing::kLimited;
   // Distinct buffers: without the promise the vectoriser needs more run-time overlap checks
@@ -238,9 +240,23 @@ template <Sensing kSensing>
     }
   }
   if constexpr (limited) resolution_power(k, rp, fp, a, b);
-  blend_best<kSensing>(k, rp, sp, fp, ip, cam, a, b, scratch.best_q.data(), scratch.best_r.data(),
-                       scratch.best_s.data(), scratch.best_f.data(), scratch.best_inv.data(),
-                       scratch.owner.data());
+  if (runs.empty()) {
+    blend_best<kSensing>(k, rp, sp, fp, ip, cam, a, b, scratch.best_q.data(), scratch.best_r.data(),
+                         scratch.best_s.data(), scratch.best_f.data(), scratch.best_inv.data(),
+                         scratch.owner.data());
+    return;
+  }
+  // Past obstacles only the cells in sight compete; the others keep whatever camera saw them
+  // before, or nobody. The terms above ran over the whole range, as vectors without run tails:
+  // they cost no more than on an open site.
+  for (std::size_t u = 0; u + 1 < runs.size(); u += 2) {
+    const std::int64_t va = std::max<std::int64_t>(a, runs[u]);
+    const std::int64_t vb = std::min<std::int64_t>(b, runs[u + 1]);
+    if (va >= vb) continue;
+    blend_best<kSensing>(k, rp, sp, fp, ip, cam, va, vb, scratch.best_q.data(),
+                         scratch.best_r.data(), scratch.best_s.data(), scratch.best_f.data(),
+                         scratch.best_inv.data(), scratch.owner.data());
+  }
 }
 
 // The smallest range holding every cell of `range` that a row's sight runs keep.
@@ -304,18 +320,10 @@ template <int D, Sensing kSensing>
       const double dz = D == 3 ? z - k.p[2] : 0.0;
       const double rho2 = dy * dy + dz * dz;
       const double byz = dy * k.v[1] + (D == 3 ? dz * k.v[2] : 0.0);
-      const auto cam = static_cast<std::int64_t>(i);
-      if (!occluded) {
-        visit_cells<kSensing>(k, cam, xs.data(), rho2, byz, a, b, scratch);
-        continue;
-      }
-      // Only the cells in sight: the others keep whatever camera saw them before, or nobody.
-      const auto runs = in.sight[i]->row_runs(row);
-      for (std::size_t u = 0; u + 1 < runs.size(); u += 2) {
-        const std::int64_t va = std::max<std::int64_t>(a, runs[u]);
-        const std::int64_t vb = std::min<std::int64_t>(b, runs[u + 1]);
-        if (va < vb) visit_cells<kSensing>(k, cam, xs.data(), rho2, byz, va, vb, scratch);
-      }
+      // An open site passes no runs: every candidate is in sight.
+      visit_cells<kSensing>(k, static_cast<std::int64_t>(i), xs.data(), rho2, byz, a, b,
+                            occluded ? in.sight[i]->row_runs(row) : std::span<const std::int32_t>{},
+                            scratch);
     }
 
     // The row's owners come in runs; each run is summed for its owner alone. With wide,
