@@ -14,23 +14,39 @@ trap 'rm -rf "$tmp"' EXIT
 "$PTZCOV_BUILD_DIR/bench/coverage_bench" --benchmark_format=json --benchmark_min_time=1 \
   --benchmark_repetitions=5 > "$tmp/cpp.json"
 /usr/bin/python3 "$root/bench/numpy_baseline.py" "${1:-3}" "$root"/bench/scenarios/*.json > "$tmp/numpy.jsonl"
-/usr/bin/python3 - "$tmp/cpp.json" "$tmp/numpy.jsonl" <<'PY'
+/usr/bin/python3 - "$tmp/cpp.json" "$tmp/numpy.jsonl" "$root/bench/scenarios" <<'PY'
 import json, sys
 # Best of the repetitions on both sides: the least disturbed run of each.
-cpp = {}
+cpp, sight = {}, {}
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
     if b.get("run_type") != "iteration":
         continue
-    case, sensing = b["run_name"].split("/")[:2]
+    parts = b["run_name"].split("/")
+    if parts[0] == "sight_sets":
+        sight[parts[1]] = min(sight.get(parts[1], float("inf")), b["real_time"])
+        continue
+    case, sensing = parts[:2]
     run = (b["real_time"], b["per_visit"] * 1e9, int(b["threads"]))
     if (case, sensing) not in cpp or run < cpp[(case, sensing)]:
         cpp[(case, sensing)] = run
-print("| case | sensing | ptzcov ms/iteration | ns per cell x camera visit | numpy ms/iteration | speed-up |")
-print("|---|---|---:|---:|---:|---:|")
-for line in open(sys.argv[2]):
-    r = json.loads(line)
+rows = [json.loads(line) for line in open(sys.argv[2])]
+print("| case | sensing | boxes | ptzcov ms/iteration | vs open site | ns per cell x camera visit | numpy ms/iteration | speed-up |")
+print("|---|---|---:|---:|---:|---:|---:|---:|")
+for r in rows:
     case = r["case"].removesuffix(".json")
     ms, ns, threads = cpp[(case, r["sensing"])]
-    print(f"| {case} | {r['sensing']} | {ms:.3f} | {ns:.2f} | {r['ms_per_iteration']:.1f} | {r['ms_per_iteration'] / ms:.0f}x |")
-print(f"\nptzcov on {threads} threads; numpy {__import__('numpy').__version__} single-threaded.")
+    open_ms = cpp.get((case.removesuffix("_20boxes"), r["sensing"]), (ms,))[0]
+    ratio = f"{ms / open_ms:.2f}x" if case.endswith("_20boxes") else ""
+    print(f"| {case.removesuffix('_20boxes')} | {r['sensing']} | {r['obstacles']} | {ms:.3f} | {ratio} | {ns:.2f} | {r['ms_per_iteration']:.1f} | {r['ms_per_iteration'] / ms:.0f}x |")
+print(f"\nptzcov on {threads} threads; numpy {__import__('numpy').__version__} single-threaded.\n")
+print("| line-of-sight sets (all cameras) | cells | boxes | ptzcov ms | numpy ms | speed-up |")
+print("|---|---:|---:|---:|---:|---:|")
+for r in rows:
+    case = r["case"].removesuffix(".json")
+    if case in sight and r["sensing"] == "limited":
+        sc = json.load(open(f"{sys.argv[3]}/{case}.json"))
+        n = 1
+        for k in sc["environment"]["resolution"]:
+            n *= k
+        print(f"| {case.removesuffix('_20boxes')}, {len(sc['cameras'])} cameras | {n} | {r['obstacles']} | {sight[case]:.1f} | {r['sight_ms']:.0f} | {r['sight_ms'] / sight[case]:.0f}x |")
 PY

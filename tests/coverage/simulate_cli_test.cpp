@@ -242,6 +242,17 @@ TEST(SimulateCli, RejectsBadOptions) {
   }
 }
 
+// "obstacles": [] is the paper's model: the same bytes as a scenario without the key.
+TEST(SimulateCli, AnEmptyObstacleListChangesNoBit) {
+  json sc = json::parse(slurp(scenario_path("fig4_four_unlimited_mix32.json")));
+  const Outcome open = run({write_scenario("no_key.json", sc.dump()), "--iterations", "6"});
+  sc["environment"]["obstacles"] = json::array();
+  const Outcome empty = run({write_scenario("empty_list.json", sc.dump()), "--iterations", "6"});
+  ASSERT_EQ(open.code, 0) << open.err;
+  ASSERT_EQ(empty.code, 0) << empty.err;
+  EXPECT_EQ(open.out, empty.out);
+}
+
 // Obstacles are drawn filled, and the part of a camera's cell a box hides is hatched in the
 // camera's colour: behind the wall stub at x = 7 .. 7.2, seen from c1 at the origin.
 TEST(SimulateCli, RendersObstaclesAndTheShadowsTheyCast) {
