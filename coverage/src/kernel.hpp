@@ -5,11 +5,11 @@
 #include <span>
 #include <vector>
 
+#include "lanes.hpp"
 #include "ptzcov/coverage/camera.hpp"
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/sight.hpp"
 #include "ptzcov/coverage/site.hpp"
-#include "lanes.hpp"
 
 // No clones under the sanitizers: the clones' ifunc resolvers run while the dynamic loader
 // relocates the program, before the sanitizer's runtime is up, and instrumented they crash there
@@ -38,6 +38,12 @@ struct KernelCamera {
   double lambda = 0.0;
   int lambda_int = -1;       // lambda as a small integer, or -1
   bool lambda_half = false;  // lambda is lambda_int + 1/2: (r/R)^lambda_int sqrt(r/R)
+  // Seen along x, a cone that holds neither x direction is a wedge about (wy, wz) whose
+  // half-angle beta has sin(beta) = sin(alpha) / sin(theta), theta the axis's angle from x: a
+  // row, which projects to one point, can meet the cone only inside it.
+  bool wedge = false;
+  double wy = 0.0, wz = 0.0;
+  double cos2_beta = 0.0;  // cos^2(beta), less a margin against rounding
 };
 
 KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing);

@@ -93,6 +93,15 @@ KernelCamera make_kernel_camera(const Camera& camera, Sensing sensing) {
   }
   const auto& p = camera.params;
   k.c = std::cos(camera.half_angle);
+  const double sin_theta = std::sqrt(std::max(0.0, 1.0 - k.v[0] * k.v[0]));
+  const double sin_alpha = std::sin(camera.half_angle);
+  if (sin_alpha < sin_theta * (1.0 - 1e-6)) {
+    const double sin_beta = sin_alpha / sin_theta;
+    k.wedge = true;
+    k.wy = k.v[1] / sin_theta;
+    k.wz = k.v[2] / sin_theta;
+    k.cos2_beta = std::max(0.0, 1.0 - sin_beta * sin_beta - 1e-9);
+  }
   k.R = p.R;
   k.inv_R = 1.0 / p.R;
   k.lambda = p.lambda;
@@ -127,6 +136,10 @@ IndexRange row_candidates(const KernelCamera& cam, Sensing sensing, double y, do
     const double h2 = cam.rmax * cam.rmax - rc.rho2;
     if (h2 < 0.0) return {};
     range = std::sqrt(h2);
+  }
+  if (cam.wedge) {  // most rows of a narrow cone miss it: cheaper than solving on the line
+    const double along = dy * cam.wy + dz * cam.wz;
+    if (along < 0.0 || along * along < cam.cos2_beta * rc.rho2) return {};
   }
   double lo, hi;
   cone_interval(rc, lo, hi);

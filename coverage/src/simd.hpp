@@ -10,7 +10,6 @@
 
 namespace ptzcov::coverage::detail {
 
-
 using vdouble = double __attribute__((vector_size(kLanes * sizeof(double))));
 using vint64 = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
 
