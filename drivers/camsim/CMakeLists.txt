@@ -24,7 +24,7 @@ add_library(ptzcov_camsim STATIC
 target_include_directories(ptzcov_camsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ptzcov_camsim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_camsim
-  PUBLIC ptzcov_flags ptzcov_camera ptzcov_soap ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PUBLIC ptzcov_flags ptzcov_camera ptzcov_soap ptzcov_scenario ${OpenCV_LIBS} nlohmann_json::nlohmann_json
          apriltag::apriltag apriltag::apriltag-utils
   PRIVATE Boost::headers Threads::Threads)
 ptzcov_beast_sources(src/server.cpp)

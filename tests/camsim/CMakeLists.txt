@@ -3,12 +3,12 @@
 # configuration (checked by the daemon's own parsers).
 add_executable(camsim_tests scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
                             tags_test.cpp ptzcovd_config_test.cpp snapshot_fault_test.cpp
-                            http_client.cpp tag_detector.cpp)
+                            obstacles_test.cpp http_client.cpp tag_detector.cpp)
 target_link_libraries(camsim_tests PRIVATE ptzcov_flags ptzcov_camsim ptzcov_vision ptzcov_daemon
                                            GTest::gtest_main)
 ptzcov_test_paths(camsim_tests
                   SOURCES scene_test.cpp render_test.cpp server_test.cpp device_robustness_test.cpp
-                          tags_test.cpp ptzcovd_config_test.cpp snapshot_fault_test.cpp)
+                          tags_test.cpp ptzcovd_config_test.cpp snapshot_fault_test.cpp obstacles_test.cpp)
 ptzcov_discover_tests(camsim_tests
                       INTEGRATION_FILTER "CamsimServer.*:CamsimOnly.*:CamsimTags.*:CamsimSnapshotFault.*")
 

@@ -1,9 +1,11 @@
-// Ray-cast room, homography-warped tag bitmaps, rendered at 2x and box-filtered for smooth edges.
+// Ray-cast room and obstacles, homography-warped tag bitmaps kept only where no obstacle is nearer
+// along the pixel's ray, rendered at 2x and box-filtered for smooth edges.
 #include "ptzcov/camsim/render.hpp"
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -81,14 +83,68 @@ cv::Vec3b surface_colour(const Eigen::Vector3d& p, int face) {
               : c;
 }
 
-void render_room(const Scene& scene, const SimCamera& cam, const Eigen::Matrix3d& rot,
-                 const Intrinsics& k, cv::Mat& out) {
+// Flat shade of an obstacle face, by orientation only, so that the edges between faces show:
+// face = axis * 2 + (max side ? 1 : 0), as for the room. Greys, unlike the room's colours.
+cv::Vec3b obstacle_colour(int face) {
+  const uchar g = obstacle_grey(face);
+  return {g, g, g};
+}
+
+// The boxes as fixed-size vectors (the scene's are 3-D, checked by the scene parser).
+struct Box {
+  Eigen::Vector3d min, max;
+};
+
+// Where the ray c + t d (t > 0) first enters a box: the slab test. The camera stands outside
+// every box, so an entry is at t > 0; `face` is the face it enters through.
+bool ray_enters(const Box& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d, double& t_in,
+                int& face) {
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  int entry = -1;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (c[a] < b.min[a] || c[a] > b.max[a]) return false;
+      continue;
+    }
+    double t0 = (b.min[a] - c[a]) / d[a], t1 = (b.max[a] - c[a]) / d[a];
+    int f0 = a * 2;  // through the min side when moving up the axis
+    if (t0 > t1) {
+      std::swap(t0, t1);
+      f0 = a * 2 + 1;
+    }
+    if (t0 > lo) {
+      lo = t0;
+      entry = f0;
+    }
+    hi = std::min(hi, t1);
+    if (lo > hi) return false;
+  }
+  if (entry < 0) return false;  // the camera is inside (not in a valid scene)
+  t_in = lo;
+  face = entry;
+  return true;
+}
+
+// The pixel's ray in the site frame; its parameter t is depth along the optical axis.
+Eigen::Vector3d pixel_ray(const Eigen::Matrix3d& rot, const Intrinsics& k, int col, int row) {
+  return rot * Eigen::Vector3d((col + 0.5 - k.cx) / k.f, (row + 0.5 - k.cy) / k.f, 1.0);
+}
+
+// Draws the room and the boxes, each pixel the nearest surface along its ray, and returns the
+// depth of the nearest box per pixel (infinity where the ray meets none), which decides whether
+// a tag drawn later is in front.
+cv::Mat render_room(const Scene& scene, const SimCamera& cam, const Eigen::Matrix3d& rot,
+                    const Intrinsics& k, cv::Mat& out) {
   const Eigen::Vector3d c = cam.cal.position;
+  std::vector<Box> boxes;
+  for (const auto& o : scene.obstacles) boxes.push_back({o.min.head<3>(), o.max.head<3>()});
+  cv::Mat box_depth(out.rows, out.cols, CV_64FC1,
+                    cv::Scalar(std::numeric_limits<double>::infinity()));
   for (int row = 0; row < out.rows; ++row) {
     auto* px = out.ptr<cv::Vec3b>(row);
+    auto* depth = box_depth.ptr<double>(row);
     for (int col = 0; col < out.cols; ++col) {
-      const Eigen::Vector3d ray_c((col + 0.5 - k.cx) / k.f, (row + 0.5 - k.cy) / k.f, 1.0);
-      const Eigen::Vector3d d = rot * ray_c;
+      const Eigen::Vector3d d = pixel_ray(rot, k, col, row);
       double t_exit = std::numeric_limits<double>::infinity();
       int face = 4;
       for (int a = 0; a < 3; ++a) {
@@ -100,13 +156,25 @@ void render_room(const Scene& scene, const SimCamera& cam, const Eigen::Matrix3d
           face = a * 2 + (to_max ? 1 : 0);
         }
       }
-      px[col] = surface_colour(c + t_exit * d, face);
+      double t_box = std::numeric_limits<double>::infinity();
+      int box_face = 0;
+      for (const Box& b : boxes) {
+        double t = 0.0;
+        int f = 0;
+        if (ray_enters(b, c, d, t, f) && t < t_box) {
+          t_box = t;
+          box_face = f;
+        }
+      }
+      depth[col] = t_box;
+      px[col] = t_box < t_exit ? obstacle_colour(box_face) : surface_colour(c + t_exit * d, face);
     }
   }
+  return box_depth;
 }
 
 void render_tag(const Tag& tag, const SimCamera& cam, const Eigen::Matrix3d& rot,
-                const Intrinsics& k, cv::Mat& out) {
+                const Intrinsics& k, const cv::Mat& box_depth, bool any_box, cv::Mat& out) {
   const Eigen::Vector3d normal = tag.rotation.col(2);
   if ((cam.cal.position - tag.position).dot(normal) <= 0.0) return;  // seen from behind
   int width_at_border = 0;
@@ -123,9 +191,15 @@ void render_tag(const Tag& tag, const SimCamera& cam, const Eigen::Matrix3d& rot
   kmat << k.f, 0, k.cx, 0, k.f, k.cy, 0, 0, 1;
   const Eigen::Matrix3d h = kmat * rot.transpose() * a;
   // Refuse tags whose corners are not all in front: the warp would fold them.
+  double u_lo = out.cols, u_hi = 0.0, v_lo = out.rows, v_hi = 0.0;
   for (double i : {0.0, 1.0 * bitmap.cols}) {
     for (double j : {0.0, 1.0 * bitmap.rows}) {
-      if ((h * Eigen::Vector3d(i, j, 1)).z() <= 1e-6) return;
+      const Eigen::Vector3d q = h * Eigen::Vector3d(i, j, 1);
+      if (q.z() <= 1e-6) return;
+      u_lo = std::min(u_lo, q.x() / q.z());
+      u_hi = std::max(u_hi, q.x() / q.z());
+      v_lo = std::min(v_lo, q.y() / q.z());
+      v_hi = std::max(v_hi, q.y() / q.z());
     }
   }
   // Texture: nearest-neighbour upscale so the warp's bilinear taps keep cells crisp.
@@ -145,7 +219,36 @@ void render_tag(const Tag& tag, const SimCamera& cam, const Eigen::Matrix3d& rot
   for (int r = 0; r < 3; ++r) {
     for (int col = 0; col < 3; ++col) mcv(r, col) = m(r, col);
   }
-  cv::warpPerspective(texture, out, mcv, out.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  if (!any_box) {  // nothing can be in front of a tag in the convex room
+    cv::warpPerspective(texture, out, mcv, out.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+    return;
+  }
+  // Warped onto a copy, then taken where the tag's plane is nearer along the pixel's ray than
+  // every box (a tag lying on a box's face, within 0.1 mm, is in front of it).
+  cv::Mat drawn = out.clone();
+  cv::warpPerspective(texture, drawn, mcv, drawn.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  const int c0 = std::max(0, static_cast<int>(std::floor(u_lo)) - 1);
+  const int c1 = std::min(out.cols, static_cast<int>(std::ceil(u_hi)) + 1);
+  const int r0 = std::max(0, static_cast<int>(std::floor(v_lo)) - 1);
+  const int r1 = std::min(out.rows, static_cast<int>(std::ceil(v_hi)) + 1);
+  const double plane = normal.dot(tag.position - cam.cal.position);
+  constexpr double kOnFaceM = 1e-4;
+  for (int row = r0; row < r1; ++row) {
+    auto* px = out.ptr<cv::Vec3b>(row);
+    const auto* src = drawn.ptr<cv::Vec3b>(row);
+    const auto* depth = box_depth.ptr<double>(row);
+    for (int col = c0; col < c1; ++col) {
+      if (std::isinf(depth[col])) {
+        px[col] = src[col];
+        continue;
+      }
+      const Eigen::Vector3d d = pixel_ray(rot, k, col, row);
+      const double along = normal.dot(d);
+      // The ray meets the tag's plane at t = plane / along (> 0 for a tag seen from the front);
+      // the box's face, at depth[col] along the same ray, is nearer or not.
+      if (along < 0.0 && plane / along <= depth[col] + kOnFaceM / d.norm()) px[col] = src[col];
+    }
+  }
 }
 
 }  // namespace
@@ -168,8 +271,9 @@ cv::Mat render(const Scene& scene, const std::vector<Tag>& tags, const SimCamera
   const Eigen::Matrix3d rot = drivers::optical_rotation(cam.cal, pose);
   const Intrinsics k = intrinsics(cam, pose, kSupersample);
   cv::Mat big(cam.height * kSupersample, cam.width * kSupersample, CV_8UC3);
-  render_room(scene, cam, rot, k, big);
-  for (const auto& tag : tags) render_tag(tag, cam, rot, k, big);
+  const cv::Mat box_depth = render_room(scene, cam, rot, k, big);
+  for (const auto& tag : tags)
+    render_tag(tag, cam, rot, k, box_depth, !scene.obstacles.empty(), big);
   cv::Mat out;
   cv::resize(big, out, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
   char label[160];
@@ -177,6 +281,11 @@ cv::Mat render(const Scene& scene, const std::vector<Tag>& tags, const SimCamera
                 pose.tilt, pose.zoom);
   cv::putText(out, label, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
   return out;
+}
+
+std::uint8_t obstacle_grey(int face) {
+  static constexpr std::array<std::uint8_t, 6> kGreys = {120, 100, 85, 70, 50, 170};
+  return kGreys.at(static_cast<std::size_t>(face));  // -x +x -y +y -z +z
 }
 
 std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality) {

@@ -10,6 +10,7 @@
 #include "personalities.hpp"
 #include "ptzcov/drivers/calibration_json.hpp"
 #include "ptzcov/fields/reader.hpp"
+#include "ptzcov/scenario/scenario.hpp"
 
 namespace ptzcov::camsim {
 
@@ -40,6 +41,8 @@ void parse_environment(f::Object& root, Scene& s) {
   if (!res.is_array() || res.size() != 3)
     throw SceneError("environment.resolution", "must be three integers");
   for (std::size_t d = 0; d < 3; ++d) f::integer(res[d], f::index("environment.resolution", d), 1);
+  if (const json* boxes = env.find("obstacles"))
+    s.obstacles = scenario::parse_obstacles(*boxes, env.path_of("obstacles"), 3);
 }
 
 // The scene's per-axis objects are calibration axes plus a speed.
@@ -108,6 +111,12 @@ SimCamera parse_camera(const json& doc, const std::string& w, const Scene& s) {
       !(cam.cal.position.array() < s.room_max.array()).all()) {
     throw SceneError(c.path_of("position"),
                      "must lie strictly inside the environment (the renderer looks out from it)");
+  }
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    if (coverage::contains(s.obstacles[k], cam.cal.position)) {
+      throw SceneError(c.path_of("position"), "inside " + f::index("environment.obstacles", k) +
+                                                  " (a camera must stand outside every obstacle)");
+    }
   }
   cam.direction = c.vec3("direction");
   if (!(cam.direction.norm() > 0.0)) throw SceneError(c.path_of("direction"), "must not be zero");

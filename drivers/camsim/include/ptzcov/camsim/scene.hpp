@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/drivers/ptz_camera.hpp"
 #include "ptzcov/fields/field_error.hpp"
@@ -68,6 +69,9 @@ struct Tag {
 struct Scene {
   nlohmann::json environment, model, density;  // passed through to ptzcovd as given
   Eigen::Vector3d room_min, room_max;
+  // environment.obstacles (closed boxes, the scenario's format): drawn by the renderer, and they
+  // hide what is behind them. No camera stands in one.
+  std::vector<coverage::Obstacle> obstacles;
   std::vector<SimCamera> cameras;
   std::vector<Tag> tags;
 };
