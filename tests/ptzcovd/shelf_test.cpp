@@ -171,5 +171,66 @@ TEST(PtzcovdShelf, RestsWhereTheSimulatorPredictsWithTheShelfAndCam1OwnsNothingB
   EXPECT_GT(inside, 100);
 }
 
+// The scan with the tags to find (the printed configuration as it is: base-only density, a tags
+// section): the tags camsim's detector-facing pictures let ptzcovd find, after the scan and at
+// rest.
+json tags_after_scan(const std::string& scene, const fs::path& dir) {
+  test::CamsimProcess sim(PTZCOV_BIN, scene);
+  EXPECT_TRUE(sim.ready());
+  if (!sim.ready()) return {};
+  test::write_daemon_files(sim, dir);  // the tokens, and the loop timings to copy
+  json doc = json::parse(sim.print_config(/*find_tags=*/true));
+  doc["loop"] = json::parse(std::ifstream(dir / "config.json"))["loop"];
+  doc["loop"]["io_timeout_s"] = 5.0;  // snapshots are rendered (seconds under the sanitizers)
+  std::ofstream(dir / "config.json") << doc.dump(2);
+  test::DaemonProcess daemon(dir);
+  EXPECT_TRUE(daemon.ready()) << daemon.process().output();
+  if (!daemon.ready()) return {};
+  const auto rest = test::wait_for_state(
+      daemon.port(),
+      [](const json& s) { return s["scan"]["state"] == "done" && s["converged"] == true; }, 240s);
+  EXPECT_TRUE(rest) << test::http(daemon.port(), "GET", "/api/v1/scan").body;
+  if (!rest) return {};
+  const auto tags = test::http(daemon.port(), "GET", "/api/v1/tags", {}, test::kViewerToken);
+  EXPECT_EQ(tags.status, 200) << tags.body;
+  return tags.json()["tags"];
+}
+
+std::vector<std::string> seen_by(const json& tags, int id) {
+  for (const auto& t : tags)
+    if (t["id"] == id) return t["seen_by"].get<std::vector<std::string>>();
+  return {};
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+// With the tags to find: ptzcovd's scan finds both tags in the shelf room, but tag 0 only through
+// the cameras that see it (camsim draws the shelf in front of it for cam1), while in the empty
+// room cam1 is among the cameras that see it.
+TEST(PtzcovdShelf, TheScanFindsTag0ButNotThroughCam1WhichTheShelfHidesItFrom) {
+  const fs::path dir = test::fresh_scratch_dir("ptzcovd", "shelf-tags");
+  json empty_scene = json::parse(std::ifstream(kShelfScene));
+  empty_scene["environment"].erase("obstacles");
+  fs::create_directories(dir);
+  const fs::path empty_path = dir / "no-shelf-scene.json";
+  std::ofstream(empty_path) << empty_scene.dump(2);
+  const json shelf = tags_after_scan(kShelfScene, dir / "shelf");
+  const json empty = tags_after_scan(empty_path.string(), dir / "empty");
+  ASSERT_TRUE(shelf.is_array() && empty.is_array());
+  std::printf("tag 0 seen by [%s] with the shelf, [%s] without; tag 1 by [%s] and [%s]\n",
+              joined(seen_by(shelf, 0)).c_str(), joined(seen_by(empty, 0)).c_str(),
+              joined(seen_by(shelf, 1)).c_str(), joined(seen_by(empty, 1)).c_str());
+  EXPECT_EQ(shelf.size(), 2u) << shelf.dump();
+  EXPECT_EQ(empty.size(), 2u) << empty.dump();
+  const auto with = seen_by(shelf, 0), without = seen_by(empty, 0);
+  EXPECT_FALSE(with.empty());
+  EXPECT_EQ(std::count(with.begin(), with.end(), "cam1"), 0);
+  EXPECT_EQ(std::count(without.begin(), without.end(), "cam1"), 1);
+}
+
 }  // namespace
 }  // namespace ptzcov
