@@ -99,6 +99,21 @@ TEST(CamsimCli, InputErrorsExitTwoNamingTheField) {
   RunResult r = run("camsim " + bad + " --print-config");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("cameras[1].pan.speed_deg_s: missing"), std::string::npos) << r.out;
+  // A camera inside an obstacle (the scene's environment.obstacles, its faces included).
+  j = nlohmann::json::parse(std::ifstream(kScene));
+  j["environment"]["obstacles"] =
+      nlohmann::json::parse(R"([{"min": [1.5, 0.6, 0], "max": [1.8, 2.3, 2]},
+                                {"min": [0, 0.5, 3], "max": [0.5, 1.5, 4]}])");
+  std::ofstream(bad) << j.dump();
+  r = run("camsim " + bad + " --print-config");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("cameras[0].position: inside environment.obstacles[1]"), std::string::npos)
+      << r.out;
+  j["environment"]["obstacles"][1] = {{"min", {0, 0.5, 3}}, {"max", {0.5, 1.5}}};
+  std::ofstream(bad) << j.dump();
+  r = run("camsim " + bad + " --print-config");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("environment.obstacles[1].max"), std::string::npos) << r.out;
   r = run(std::string("camsim ") + kScene + " --bind 0.0.0.0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("loopback"), std::string::npos) << r.out;
