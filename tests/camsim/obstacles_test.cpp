@@ -318,6 +318,32 @@ TEST(CamsimObstacles, AHalfHiddenTagIsDrawnWhereItIsVisibleAndTheShelfElsewhere)
   EXPECT_GT(bright, 100);
 }
 
+// A tag lying on the shelf's top face is in front of the shelf, not behind it (the renderer's
+// 0.1 mm on-face allowance): cam1 decodes it at its projection, and its pixels are not the top's
+// grey.
+TEST(CamsimObstacles, ATagLyingOnTheShelfIsDrawnOnIt) {
+  json j = shelf_json();
+  j["tags"].push_back(json::parse(R"({"id": 5, "size_m": 0.2, "position": [1.65, 1.45, 2.0]})"));
+  const Scene s = camsim::parse_scene(j);
+  const SimCamera& cam = camera(s, "cam1");
+  const Tag& tag = s.tags.back();
+  camsim_test::Detector detector;
+  for (double alpha_deg : {7.0, 4.5}) {
+    const NativePose pose = aimed(cam, tag.position + Eigen::Vector3d(0.03, -0.02, 0), alpha_deg);
+    const cv::Mat image = camsim::render(s, cam, pose);
+    save(image, "obstacle-cam1-tag-on-shelf-a" + std::to_string(static_cast<int>(alpha_deg * 10)));
+    const Eigen::Vector2d at = *camsim::project(cam, pose, tag.position);
+    bool found = false;
+    for (const auto& d : detector.detect(image))
+      found = found || (d.id == 5 && (d.centre - at).norm() < 2.0);
+    EXPECT_TRUE(found) << "alpha " << alpha_deg;
+    // The white border's middle, between the black square and the tag's edge.
+    const double border = 0.5 * tag.size * 9.0 / 8.0;
+    const auto white = camsim::project(cam, pose, tag.position + Eigen::Vector3d(border, 0, 0));
+    EXPECT_EQ(pixel_at(image, *white), cv::Vec3b(255, 255, 255));
+  }
+}
+
 TEST(CamsimObstacles, ThePrintedDaemonConfigurationCarriesThem) {
   const Scene s = camsim::parse_scene(shelf_json());
   for (bool find_tags : {false, true}) {
