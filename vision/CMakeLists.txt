@@ -29,5 +29,5 @@ add_library(ptzcov_vision STATIC
 target_include_directories(ptzcov_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ptzcov_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_vision
-  PUBLIC ptzcov_flags ptzcov_camera Eigen3::Eigen ${OpenCV_LIBS}
+  PUBLIC ptzcov_flags ptzcov_camera ptzcov_coverage Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE apriltag::apriltag apriltag::apriltag-utils JPEG::JPEG Threads::Threads)

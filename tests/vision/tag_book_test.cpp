@@ -106,6 +106,32 @@ TEST_F(TagBookTest, ATagNoCameraLooksAtIsNeverForgotten) {
   EXPECT_EQ(book.tags()[0].missed_since_ms, -1);
 }
 
+// A shelf between the camera and the tag: the looks that cannot see it are no misses, and the
+// tag stays; the same looks without the shelf forget it.
+TEST_F(TagBookTest, ATagBehindABoxIsNotMissedByTheCameraItIsHiddenFrom) {
+  ptzcov::vision::TagBookOptions options;
+  options.forget_after_s = 5.0;
+  const Eigen::Vector3d a(2.6, 1.9, 0.0);
+  View open = view(0, a);
+  View shelved = open;
+  const Eigen::Vector3d mid = 0.5 * (open.calibration.position + a);
+  shelved.obstacles = {{Eigen::Vector3d(mid.x() - 0.2, mid.y() - 0.2, 0.0),
+                        Eigen::Vector3d(mid.x() + 0.2, mid.y() + 0.2, mid.z() + 0.3)}};
+  ASSERT_TRUE(open.should_see(a, 0.35, options.min_tag_pixels));
+  EXPECT_FALSE(shelved.should_see(a, 0.35, options.min_tag_pixels));
+  // A tag lying on a box's top face stays in sight of a camera above it.
+  View on_top = open;
+  on_top.obstacles = {
+      {Eigen::Vector3d(a.x() - 0.5, a.y() - 0.5, -1.0), a + Eigen::Vector3d(0.5, 0.5, 0.0)}};
+  EXPECT_TRUE(on_top.should_see(a, 0.35, options.min_tag_pixels));
+  for (const View* v : {&shelved, &open}) {
+    TagBook book(options);
+    book.observe("cam1", 0, *v, {sighting(0, a)});
+    for (std::int64_t t = 1000; t <= 20000; t += 1000) book.observe("cam1", t, *v, {});
+    EXPECT_EQ(book.tags().size(), v == &shelved ? 1u : 0u);
+  }
+}
+
 TEST_F(TagBookTest, ShouldSeeNeedsTheWholeTagInsideAtADecodableSize) {
   const Eigen::Vector3d a(2.6, 1.9, 0.0);
   const View v = view(0, a);

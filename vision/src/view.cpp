@@ -1,6 +1,7 @@
 // The same pinhole as localisation (intrinsics_at), so "should see" and "did see" agree.
 #include "ptzcov/vision/view.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ptzcov/vision/localise.hpp"
@@ -28,8 +29,14 @@ bool View::should_see(const Eigen::Vector3d& point, double size, double min_pixe
   const double edge_px = k.fy * size / distance;
   if (edge_px < min_pixels) return false;
   const double radius_px = edge_px * std::sqrt(0.5) + margin_px;
-  return px->x() >= radius_px && px->x() <= width - radius_px && px->y() >= radius_px &&
-         px->y() <= height - radius_px;
+  if (!(px->x() >= radius_px && px->x() <= width - radius_px && px->y() >= radius_px &&
+        px->y() <= height - radius_px)) {
+    return false;
+  }
+  if (obstacles.empty()) return true;
+  const Eigen::Vector3d off_surface =
+      point + std::min(1e-3, distance) * (calibration.position - point) / distance;
+  return coverage::clear_line_of_sight(obstacles, calibration.position, off_surface);
 }
 
 }  // namespace ptzcov::vision

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/vision/tag_pose.hpp"
 
@@ -16,6 +18,8 @@ struct View {
   drivers::NativePose pose;  // measured, at rest
   int width = 0;
   int height = 0;
+  // The site's boxes: a tag behind one is out of sight, so its absence is no miss.
+  std::vector<coverage::Obstacle> obstacles;
 
   Intrinsics intrinsics() const;
   // Pixel position of a site point, nullopt behind the camera.
@@ -23,7 +27,9 @@ struct View {
   // Whether a tag of edge `size` centred at `point` would be whole in the image, `margin_px`
   // inside its border, and span at least `min_pixels` (so a detector should decode it). The
   // tag's orientation is unknown to the caller: its circumscribed disk, facing the camera, is
-  // what must fit, and the span is the edge seen face-on.
+  // what must fit, and the span is the edge seen face-on. A box between the camera and the point
+  // (a millimetre off it towards the camera, so that a tag lying on a box's face is not hidden by
+  // that box) hides it.
   bool should_see(const Eigen::Vector3d& point, double size, double min_pixels,
                   double margin_px = 2.0) const;
 };
