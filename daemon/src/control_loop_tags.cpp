@@ -50,7 +50,8 @@ LookReport ControlLoop::look(TagFinder& finder, std::int64_t now_ms) {
       problems.add(i, link.config().id, snapshot_problem(r), true);
       return;
     }
-    if (finder.submit({link.config().id, link.calibration(), r.pose, std::move(r.jpeg), now_ms})) {
+    if (finder.submit({link.config().id, link.calibration(), r.pose, std::move(r.jpeg), now_ms,
+                       site_->obstacles()})) {
       ++submitted;
     } else {
       problems.add(i, link.config().id, "detection queue full: snapshot dropped");
@@ -89,7 +90,8 @@ LookReport ControlLoop::scan(TagFinder& finder, const TagsConfig& tags, ScanProg
         problems.add(i, id, snapshot_problem(r), true);
         return;
       }
-      if (finder.submit({id, link.calibration(), r.pose, std::move(r.jpeg), clock_ms()})) {
+      if (finder.submit({id, link.calibration(), r.pose, std::move(r.jpeg), clock_ms(),
+                         site_->obstacles()})) {
         ++submitted;
       } else {
         problems.add(i, id, "detection queue full: snapshot dropped");

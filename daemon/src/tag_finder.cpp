@@ -100,7 +100,8 @@ void TagFinder::process(vision::Detector& detector, Look look) {
   counts_.detect_seconds += seconds;
   if (!image.ok()) ++counts_.unusable;
   if (image.ok()) {
-    const vision::View view{look.calibration, look.pose, outcome.width, outcome.height};
+    const vision::View view{look.calibration, look.pose, outcome.width, outcome.height,
+                            std::move(look.obstacles)};
     if (book_.observe(look.camera, look.time_ms, view, sightings)) ++revision_;
   }
   outcomes_[look.camera] = std::move(outcome);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ptzcov/coverage/density.hpp"
+#include "ptzcov/coverage/obstacle.hpp"
 #include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/vision/detector.hpp"
@@ -29,6 +30,8 @@ struct Look {
   drivers::NativePose pose;
   std::vector<std::uint8_t> jpeg;
   std::int64_t time_ms = 0;  // Unix ms
+  // The site's boxes when the look was taken: a tag one hides from the camera is no miss.
+  std::vector<coverage::Obstacle> obstacles;
 };
 
 // What a camera's latest look gave: the detections kept for the annotated snapshot, or why the
