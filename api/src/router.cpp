@@ -146,6 +146,13 @@ Response post_event(Call& c) {
   return created(c.service.add_event(c.body), {});
 }
 
+Response get_obstacles(Call& c) {
+  return json_response(200, c.service.obstacles());
+}
+Response put_obstacles(Call& c) {
+  return json_response(200, c.service.put_obstacles(c.body));
+}
+
 Response get_tags(Call& c) {
   return json_response(200, c.service.tags());
 }
@@ -297,6 +304,8 @@ const std::vector<Route>& routes() {
       {{"POST", p("/density/gaussians"), op, true}, post_gaussian},
       {{"DELETE", p("/density/gaussians/{id}"), op}, delete_gaussian},
       {{"POST", p("/events"), op, true}, post_event},
+      {{"GET", p("/obstacles"), viewer}, get_obstacles},
+      {{"PUT", p("/obstacles"), admin, true}, put_obstacles},
       {{"GET", p("/tags"), viewer}, get_tags},
       {{"GET", p("/scan"), viewer}, get_scan},
       {{"POST", p("/scan"), op}, post_scan},

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +54,32 @@ class Problems {
 };
 
 using scenario::ScenarioError;
+
+// Some cell centre lies outside every box. Stops at the first free cell, which in a real site
+// is one of the first few, so that checking a config on every write stays cheap.
+bool leaves_a_cell(const coverage::Grid& grid, std::span<const coverage::Obstacle> boxes) {
+  if (boxes.empty()) return true;
+  const Eigen::VectorXi& n = grid.resolution();
+  Eigen::VectorXd x(3);
+  for (std::int64_t iz = 0; iz < n[2]; ++iz) {
+    x[2] = grid.centre(2, iz);
+    for (std::int64_t iy = 0; iy < n[1]; ++iy) {
+      x[1] = grid.centre(1, iy);
+      for (std::int64_t ix = 0; ix < n[0]; ++ix) {
+        x[0] = grid.centre(0, ix);
+        bool inside = false;
+        for (const auto& box : boxes) {
+          if (coverage::contains(box, x)) {
+            inside = true;
+            break;
+          }
+        }
+        if (!inside) return true;
+      }
+    }
+  }
+  return false;
+}
 
 LoopConfig parse_loop(fields::Object j) {
   LoopConfig l;
@@ -338,6 +365,15 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
                       {},
                       std::move(obstacles)};
   problems.check([&] {
+    if (config.obstacles.size() > DaemonConfig::kMaxObstacles)
+      throw ScenarioError("environment.obstacles",
+                          "at most " + std::to_string(DaemonConfig::kMaxObstacles) +
+                              " boxes, got " + std::to_string(config.obstacles.size()));
+    if (grid && !leaves_a_cell(*grid, config.obstacles))
+      throw ScenarioError("environment.obstacles",
+                          "cover every cell centre of the environment (nothing is left to cover)");
+  });
+  problems.check([&] {
     const fields::Json& cameras = fields::array(top.at("cameras"), "cameras");
     std::set<std::string> ids;
     for (std::size_t i = 0; i < cameras.size(); ++i) {
@@ -353,6 +389,14 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
             if (x[d] < grid->min()[d] || x[d] > grid->max()[d]) {
               throw ScenarioError(p + ".position", "outside the environment");
             }
+          }
+        }
+        // The mount is where the camera stands in the site frame (calibration.position).
+        for (std::size_t k = 0; k < config.obstacles.size(); ++k) {
+          if (coverage::contains(config.obstacles[k], cam.calibration.position)) {
+            throw ScenarioError(p + ".position",
+                                "inside " + fields::index("environment.obstacles", k) +
+                                    " (a camera must stand outside every obstacle)");
           }
         }
         config.cameras.push_back(std::move(cam));

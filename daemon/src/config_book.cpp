@@ -46,6 +46,17 @@ ServiceError refusal(const ConfigError& e, const std::string& camera_path) {
   return invalid(first_field, message);
 }
 
+// "environment.obstacles..." as the PUT /obstacles body names it ("obstacles...").
+std::string body_path(const std::string& path) {
+  static const std::string kPrefix = "environment.";
+  std::string out = path;
+  for (std::size_t at = out.find(kPrefix + "obstacles"); at != std::string::npos;
+       at = out.find(kPrefix + "obstacles", at)) {
+    out.erase(at, kPrefix.size());
+  }
+  return out;
+}
+
 }  // namespace
 
 ConfigBook::ConfigBook(const json& doc, std::int64_t max_cells)
@@ -139,6 +150,45 @@ void ConfigBook::remove_camera(const std::string& id) {
   json next = doc_;
   next["cameras"].erase(index);
   *this = validated(std::move(next), max_cells_);
+}
+
+void ConfigBook::replace_obstacles(const json& list) {
+  if (!list.is_array()) throw invalid("obstacles", "expected an array of boxes");
+  if (list.size() > DaemonConfig::kMaxObstacles) {
+    throw invalid("obstacles", "at most " + std::to_string(DaemonConfig::kMaxObstacles) +
+                                   " boxes, got " + std::to_string(list.size()));
+  }
+  json next = doc_;
+  if (!next.contains("environment") || !next["environment"].is_object())
+    throw invalid("environment", "the accepted configuration has no environment");
+  next["environment"]["obstacles"] = list;
+  json with_density = next;
+  with_density["density"] = {{"base", 0.0}, {"gaussians", json::array()}};
+  try {
+    DaemonConfig config = parse_config(with_density, max_cells_);
+    *this = ConfigBook(std::move(next), std::move(config), max_cells_);
+  } catch (const ConfigError& e) {
+    std::string message, first_field;
+    for (const auto& p : e.problems()) {
+      std::string field = body_path(p.field);
+      std::string reason = body_path(p.reason);
+      // "cameras[1].position: inside obstacles[0] (...)": the box in the body is at fault.
+      const std::string inside = "inside obstacles[";
+      if (field.rfind("cameras[", 0) == 0 && reason.rfind(inside, 0) == 0) {
+        const std::size_t end = reason.find(']');
+        const std::string box = reason.substr(7, end - 7 + 1);
+        reason = "contains the camera at " + field + " (a camera must stand outside every box)";
+        field = box;
+      }
+      if (first_field.empty()) first_field = field;
+      message += (message.empty() ? "" : "; ") + field + ": " + reason;
+    }
+    throw invalid(first_field, message);
+  }
+}
+
+json ConfigBook::obstacles() const {
+  return {{"obstacles", obstacles_to_json(config_.obstacles)}};
 }
 
 }  // namespace ptzcov::daemon

@@ -109,6 +109,19 @@ void Service::Impl::commit(AcceptedState next, bool config_changed, bool density
   if (config_changed) {
     messages.push_back(stream_message(MessageType::kConfig, {{"revision", next.config_revision},
                                                              {"config", next.config.redacted()}}));
+    // The obstacles have a message of their own, so that the map follows an edit without
+    // comparing configurations.
+    json shown = next.config.obstacles();
+    json before;
+    {
+      std::lock_guard lock(mutex);
+      before = accepted.config.obstacles();
+    }
+    if (shown != before) {
+      messages.push_back(stream_message(
+          MessageType::kObstacles,
+          {{"revision", next.config_revision}, {"obstacles", std::move(shown["obstacles"])}}));
+    }
   }
   {
     std::lock_guard lock(mutex);
@@ -201,6 +214,11 @@ json Service::density() const {
   }
   d["tags"] = impl_->tags.density_components();
   return d;
+}
+
+json Service::obstacles() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->accepted.config.obstacles();
 }
 
 json Service::tags() const {
@@ -501,6 +519,17 @@ json Service::add_event(const json& event) {
         component_to_json(next.density.add_event(event, unix_ms_now(), site_limits(next)), true);
   });
   return added;
+}
+
+json Service::put_obstacles(const json& doc) {
+  if (!doc.is_object()) throw invalid("", "expected a JSON object {\"obstacles\": [...]}");
+  for (const auto& [key, value] : doc.items()) {
+    if (key != "obstacles") throw invalid(key, "unknown field (expected only \"obstacles\")");
+  }
+  const auto list = doc.find("obstacles");
+  if (list == doc.end()) throw invalid("obstacles", "missing");
+  impl_->write(true, false, [&](AcceptedState& next) { next.config.replace_obstacles(*list); });
+  return obstacles();
 }
 
 void Service::pause() {

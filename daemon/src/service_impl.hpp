@@ -37,6 +37,7 @@ enum class MessageType {
   kLoopError,
   kTags,
   kScan,
+  kObstacles,
 };
 const char* to_string(MessageType type) noexcept;
 

@@ -331,6 +331,8 @@ const char* to_string(MessageType type) noexcept {
       return "tags";
     case MessageType::kScan:
       return "scan";
+    case MessageType::kObstacles:
+      return "obstacles";
   }
   return "state";
 }

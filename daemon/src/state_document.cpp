@@ -53,6 +53,19 @@ json redact_camera(const json& camera) {
   return c;
 }
 
+json obstacles_to_json(const std::vector<coverage::Obstacle>& obstacles) {
+  json boxes = json::array();
+  for (const auto& box : obstacles) {
+    json lo = json::array(), hi = json::array();
+    for (Eigen::Index d = 0; d < box.min.size(); ++d) {
+      lo.push_back(box.min[d]);
+      hi.push_back(box.max[d]);
+    }
+    boxes.push_back({{"min", std::move(lo)}, {"max", std::move(hi)}});
+  }
+  return boxes;
+}
+
 json state_document(const DaemonConfig& config, const IterationReport* report,
                     const StateFlags& flags) {
   json doc;
@@ -101,6 +114,8 @@ json state_document(const DaemonConfig& config, const IterationReport* report,
     cameras.push_back(std::move(c));
   }
   doc["cameras"] = std::move(cameras);
+  // What the loop runs on (the accepted ones may be newer: GET /obstacles).
+  doc["obstacles"] = obstacles_to_json(config.obstacles);
   return doc;
 }
 

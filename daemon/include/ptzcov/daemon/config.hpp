@@ -109,6 +109,9 @@ struct DaemonConfig {
   ApiConfig api;
   TagsConfig tags;  // disabled without a "tags" section: the density is the operators' alone
   std::vector<coverage::Obstacle> obstacles;  // environment.obstacles
+  // More boxes would make every line-of-sight test, and a PUT /obstacles body, costlier than
+  // a site needs: 256 covers the shelves and pillars of a large warehouse.
+  static constexpr std::size_t kMaxObstacles = 256;
 };
 
 class ConfigError : public std::runtime_error {

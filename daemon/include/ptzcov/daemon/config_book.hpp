@@ -37,6 +37,11 @@ class ConfigBook {
   nlohmann::json add_camera(const nlohmann::json& camera);  // kConflict on a taken id
   nlohmann::json put_camera(const std::string& id, const nlohmann::json& camera);
   void remove_camera(const std::string& id);
+  // PUT /obstacles: `list` replaces environment.obstacles. Fields are named from the body
+  // ("obstacles[2].max[1]"); a camera inside a box is the box's fault ("obstacles[2]").
+  void replace_obstacles(const nlohmann::json& list);
+  // GET /obstacles: {"obstacles": [{"min": [x, y, z], "max": [x, y, z]}, ...]}, as accepted.
+  nlohmann::json obstacles() const;
 
  private:
   ConfigBook(nlohmann::json doc, DaemonConfig config, std::int64_t max_cells)

@@ -101,6 +101,9 @@ class Service {
   //                "tags": [{"id": "<family>:<id>", "source": "tag", "mean", "sigma", "weight"}]}
   // The tags' components are the cameras' finding: a PUT neither sets nor removes them.
   nlohmann::json density() const;
+  // GET /obstacles: {"obstacles": [{"min": [x, y, z], "max": [x, y, z]}, ...]}: the accepted
+  // configuration's environment.obstacles (the loop runs on them from its next iteration).
+  nlohmann::json obstacles() const;
   // GET /tags: {"tags": [{"family", "id", "size_m", "position", "uncertainty_m", "seen_by",
   // "last_seen_ms"}]}: empty without a "tags" section.
   nlohmann::json tags() const;
@@ -162,6 +165,11 @@ class Service {
   void delete_gaussian(const std::string& id);
   // POST /events: {"position", "weight", "sigma", "ttl_s"}: a Gaussian that expires by itself.
   nlohmann::json add_event(const nlohmann::json& event);  // returns it with "id", "expires_at"
+  // PUT /obstacles: {"obstacles": [...]} replaces environment.obstacles in the accepted
+  // configuration (a configuration change: saved with it, a new config_revision, the loop
+  // wakes). Refused, naming the field: a bad box, more than DaemonConfig::kMaxObstacles, a
+  // camera inside a box, boxes covering every cell. Returns the new GET /obstacles.
+  nlohmann::json put_obstacles(const nlohmann::json& doc);
   void pause();
   void resume();
   void step();  // one iteration while paused (ignored when running)
@@ -174,11 +182,12 @@ class Service {
   // `initial`, atomically with the subscription, so no publication is missed or repeated), then
   // {"type": "iteration", "state": {...}} after each iteration, {"type": "camera", "id",
   // "status", "error", "iteration"} when a camera goes online or offline, {"type": "density",
-  // "density": {...}} and {"type": "config", "config": {...}} when those change. The callback runs
-  // on the loop's thread (or a writer's) and must not block: queue the message and return. It
-  // may be called until unsubscribe() returns, so whatever it touches must outlive that; for
-  // that unsubscribe() waits for a delivery in flight, so it must not be called while holding a
-  // lock the callback takes.
+  // "density": {...}} and {"type": "config", "config": {...}} when those change, and after a
+  // config message {"type": "obstacles", "revision", "obstacles": [...]} when the obstacles did.
+  // The callback runs on the loop's thread (or a writer's) and must not block: queue the message
+  // and return. It may be called until unsubscribe() returns, so whatever it touches must outlive
+  // that; for that unsubscribe() waits for a delivery in flight, so it must not be called while
+  // holding a lock the callback takes.
   using Subscriber = std::function<void(std::shared_ptr<const std::string> message)>;
   std::uint64_t subscribe(Subscriber on_message, std::shared_ptr<const std::string>& initial);
   void unsubscribe(std::uint64_t id);

@@ -29,13 +29,15 @@ struct StateFlags {
 //  "config_revision", "density_revision", "state_revision", "cameras": [{"id", "status",
 //  "position", "direction", "half_angle_deg", "native", "target", "cell_mass", "last_error",
 //  "io_errors", "settle", "range_mismatches"}], "loop_error": null or {"message", "failures",
-//  "since"}}.
+//  "since"}, "obstacles": [{"min", "max"}] (what the loop runs on)}.
 // Without a report (nothing has run yet) the iteration is 0, H null and cameras "unknown".
 nlohmann::json state_document(const DaemonConfig& config, const IterationReport* report,
                               const StateFlags& flags);
 
 // A camera's configuration as the API shows it: the password replaced by "password_set".
 nlohmann::json redact_camera(const nlohmann::json& camera);
+// Boxes as the API shows them: [{"min": [x, y, z], "max": [x, y, z]}, ...].
+nlohmann::json obstacles_to_json(const std::vector<coverage::Obstacle>& obstacles);
 
 // UTC, millisecond precision: 2026-12-13T19:30:00.123Z.
 std::string utc_timestamp_now();
