@@ -109,7 +109,7 @@ export async function getBlob(path, accept = "image/png") {
 
 const ROLE_HINT = {
   401: "the token is missing or not valid: enter one above",
-  403: "this token's role may not do that (density, events, control and scans need operator; config needs admin)",
+  403: "this token's role may not do that (density, events, control and scans need operator; config and obstacles need admin)",
 };
 
 export function describe(error) {

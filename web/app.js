@@ -7,6 +7,7 @@ import {
   setToken, showError, showMessage,
 } from "./api.js";
 import { DensityPanel } from "./density.js";
+import { ObstaclePanel } from "./obstacles.js";
 import { ScanPanel } from "./scan.js";
 import { SnapshotPanel } from "./snapshots.js";
 import { Stream } from "./stream.js";
@@ -19,20 +20,26 @@ const $ = (id) => document.getElementById(id);
 let state = null;
 let coverageIteration = -Infinity;
 let coverageDensityRevision = -1;
+// The obstacles the loop ran on (the state's) when the picture was drawn: it shows their cells
+// and shadows, so it is stale once they change.
+let coverageObstacles = "";
 let coverageLoading = false;
 
 const view = new TopView($("topview"), {
   onPick: (x, y) => {
     density.setPosition(x, y);
+    obstacles.setPosition(x, y);
     view.setMarker(x, y);
     $("cursor-pos").textContent = "Position set to x " + x.toFixed(2) + " m, y " + y.toFixed(2) + " m.";
   },
+  onObstacleMoved: (k, dx, dy) => obstacles.move(k, dx, dy),
   onHover: (w) => {
     if (w) $("cursor-pos").textContent = "x " + w[0].toFixed(2) + " m, y " + w[1].toFixed(2) + " m";
   },
 });
 const chart = new HChart($("hchart"), 200);
 const density = new DensityPanel({ onChange: (d) => view.setDensity(d) });
+const obstacles = new ObstaclePanel({ view });
 const scan = new ScanPanel();
 const snapshots = new SnapshotPanel($("snapshots"), $("snapshots-note"));
 const stream = new Stream({
@@ -180,7 +187,8 @@ function renderLegend(cameras) {
   });
   const note = document.createElement("li");
   note.textContent = "dot: camera; arrow: view axis; small ring: its target; grey circles: Gaussians (1 σ); dashed red: events; " +
-    "black squares: tags the cameras found (teal circle: position uncertainty, dotted teal: the tag's density, 1 σ)";
+    "black squares: tags the cameras found (teal circle: position uncertainty, dotted teal: the tag's density, 1 σ); " +
+    "slate boxes: obstacles (#, height)";
   ul.append(note);
 }
 
@@ -213,6 +221,9 @@ function handleMessage(msg) {
     case "config":
       applyConfig(msg.config);
       break;
+    case "obstacles":
+      obstacles.set(msg.obstacles);
+      break;
     case "tags":
       if (Array.isArray(msg.tags)) applyTags(msg.tags);
       break;
@@ -230,18 +241,24 @@ async function maybeRefreshCoverage() {
   if (!$("coverage-toggle").checked || !state || coverageLoading) return;
   const stale = state.iteration - coverageIteration >= COVERAGE_EVERY ||
                 state.iteration < coverageIteration ||
-                state.density_revision !== coverageDensityRevision;
+                state.density_revision !== coverageDensityRevision ||
+                JSON.stringify(state.obstacles || []) !== coverageObstacles;
   if (!stale) return;
   coverageLoading = true;
   const it = state.iteration;
   const rev = state.density_revision;
+  const boxes = JSON.stringify(state.obstacles || []);
   try {
     const px = Math.round($("topview").clientWidth * (window.devicePixelRatio || 1));
     const width = Math.max(100, Math.min(1600, px));
     const blob = await getBlob("/coverage?format=png&width=" + width);
-    if ($("coverage-toggle").checked) view.setCoverage(await createImageBitmap(blob), width);
+    if ($("coverage-toggle").checked) {
+      view.setCoverage(await createImageBitmap(blob), width);
+      $("topview").dataset.coverageObstacles = boxes;  // for tests: what the picture shows
+    }
     coverageIteration = it;
     coverageDensityRevision = rev;
+    coverageObstacles = boxes;
   } catch (e) {
     // 503 before the first iteration: try again on the next one.
     if (!(e instanceof ApiError && e.status === 503)) showError(e, "coverage picture");
@@ -282,6 +299,7 @@ $("btn-step").addEventListener("click", () => control("step"));
 
 function applyConfig(config) {
   view.setConfig(config);
+  obstacles.set(config && config.environment ? config.environment.obstacles || [] : []);
   scan.setConfig(config);
   snapshots.setConfig(config);
 }

@@ -12,6 +12,10 @@ export function cameraColour(index) {
 const TAG_INK = "#111827";
 const TAG_DENSITY = "rgba(15,118,110,0.9)";
 const TAG_MIN_PX = 10;  // a tag smaller than this on screen is drawn this size
+// Obstacles: slate boxes (no camera's colour, not the density's grey), darker while dragged.
+const OBSTACLE_FILL = "rgba(51,65,85,0.62)";
+const OBSTACLE_DRAG_FILL = "rgba(30,41,59,0.8)";
+const OBSTACLE_EDGE = "#0f172a";
 
 // Fits a canvas's backing store to its CSS width (times the device pixel ratio) at the given
 // height/width ratio; returns the CSS size drawn in.
@@ -75,14 +79,25 @@ function cross(a, b) {
   return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
 }
 
+// "0–2 m": a box's z extent for its label and tooltip.
+function zRange(box) {
+  return trim(box.min[2]) + "–" + trim(box.max[2]) + " m";
+}
+
 export class TopView {
-  constructor(canvas, { onPick, onHover }) {
+  // onObstacleMoved(index, dx, dy): a box was dragged by (dx, dy) metres (only while
+  // setObstacleEditing(true)).
+  constructor(canvas, { onPick, onHover, onObstacleMoved }) {
     this.canvas = canvas;
     this.env = { min: [0, 0, 0], max: [1, 1, 1] };
     this.model = {};
     this.state = null;
     this.density = null;
     this.tags = [];
+    this.obstacles = [];
+    this.editObstacles = false;
+    this.drag = null;  // {index, start: [x, y], dx, dy} while a box is dragged
+    this.suppressClick = false;
     this.coverage = null;  // ImageBitmap of /coverage?format=png, or null
     this.marker = null;
     this.field = null;     // offscreen canvas with the shaded density
@@ -90,10 +105,47 @@ export class TopView {
     this.margin = { left: 34, right: 10, top: 10, bottom: 26 };
     this.layout = null;
     canvas.addEventListener("click", (e) => {
+      // The click that ends a drag does not also pick a position.
+      if (this.suppressClick) {
+        this.suppressClick = false;
+        return;
+      }
       const w = this.toWorld(e);
       if (w) onPick(w[0], w[1]);
     });
-    canvas.addEventListener("mousemove", (e) => onHover(this.toWorld(e)));
+    canvas.addEventListener("mousedown", (e) => {
+      if (!this.editObstacles || e.button !== 0) return;
+      const w = this.toWorld(e);
+      const index = w ? this.obstacleAt(w) : -1;
+      if (index < 0) return;
+      e.preventDefault();
+      this.drag = { index, start: w, dx: 0, dy: 0 };
+      this.redraw();
+    });
+    canvas.addEventListener("mousemove", (e) => {
+      const w = this.toWorld(e, true);
+      if (this.drag && w) {
+        [this.drag.dx, this.drag.dy] = this.clampMove(this.drag.index, w[0] - this.drag.start[0],
+                                                      w[1] - this.drag.start[1]);
+        this.redraw();
+      }
+      const inside = this.toWorld(e);
+      onHover(inside);
+      const index = inside ? this.obstacleAt(inside) : -1;
+      canvas.title = index < 0 ? "" : this.obstacleText(index);
+      canvas.style.cursor = this.drag ? "grabbing" : this.editObstacles && index >= 0 ? "grab" : "";
+    });
+    window.addEventListener("mouseup", () => {
+      if (!this.drag) return;
+      const { index, dx, dy } = this.drag;
+      this.drag = null;
+      const moved = Math.abs(dx) >= 0.01 || Math.abs(dy) >= 0.01;
+      this.suppressClick = moved;
+      // A click on the canvas follows the mouseup only when it ended there: never leave it armed.
+      setTimeout(() => (this.suppressClick = false), 0);
+      if (moved && onObstacleMoved) onObstacleMoved(index, dx, dy);
+      else this.redraw();
+    });
     canvas.addEventListener("mouseleave", () => onHover(null));
     new ResizeObserver(() => this.redraw()).observe(canvas.parentElement);
   }
@@ -132,6 +184,43 @@ export class TopView {
     }
     this.redraw();
   }
+  // GET /obstacles's list: [{min: [x, y, z], max: [x, y, z]}, ...].
+  setObstacles(list) {
+    this.obstacles = Array.isArray(list) ? list : [];
+    this.drag = null;
+    this.redraw();
+  }
+  setObstacleEditing(on) {
+    this.editObstacles = !!on;
+    this.drag = null;
+    this.redraw();
+  }
+  // The topmost box under the x-y point (drawn last, so picked first); -1 if none.
+  obstacleAt([x, y]) {
+    for (let k = this.obstacles.length - 1; k >= 0; k--) {
+      const b = this.obstacles[k];
+      if (x >= b.min[0] && x <= b.max[0] && y >= b.min[1] && y <= b.max[1]) return k;
+    }
+    return -1;
+  }
+  obstacleText(k) {
+    const b = this.obstacles[k];
+    return "obstacle " + (k + 1) + ": x " + trim(b.min[0]) + "–" + trim(b.max[0]) + " m, y " +
+      trim(b.min[1]) + "–" + trim(b.max[1]) + " m, z " + zRange(b) +
+      (this.editObstacles ? " (drag to move)" : "");
+  }
+  // A move that keeps the box's footprint inside the environment (when it fits), to the cm.
+  clampMove(k, dx, dy) {
+    const b = this.obstacles[k];
+    const out = [dx, dy];
+    for (const a of [0, 1]) {
+      const lo = this.env.min[a] - b.min[a];
+      const hi = this.env.max[a] - b.max[a];
+      if (lo <= hi) out[a] = Math.min(hi, Math.max(lo, out[a]));
+      out[a] = Math.round(out[a] * 100) / 100;
+    }
+    return out;
+  }
   setMarker(x, y) {
     this.marker = [x, y];
     this.redraw();
@@ -146,13 +235,14 @@ export class TopView {
     });
   }
 
-  toWorld(event) {
+  // The x-y under the mouse; null outside the plot unless `anywhere` (a drag may leave it).
+  toWorld(event, anywhere = false) {
     if (!this.layout) return null;
     const r = this.canvas.getBoundingClientRect();
     const { ox, oy, scale, w, h } = this.layout;
     const px = event.clientX - r.left;
     const py = event.clientY - r.top;
-    if (px < ox || px > ox + w || py < oy || py > oy + h) return null;
+    if (!anywhere && (px < ox || px > ox + w || py < oy || py > oy + h)) return null;
     return [this.env.min[0] + (px - ox) / scale, this.env.max[1] - (py - oy) / scale];
   }
 
@@ -245,6 +335,7 @@ export class TopView {
     ctx.rect(ox, oy, plotW, plotH);
     ctx.clip();
     this.drawComponents(ctx, X, Y, scale);
+    this.drawObstacles(ctx, X, Y);
     this.drawCameras(ctx, X, Y, Math.hypot(spanX, spanY, this.env.max[2] - this.env.min[2]) * 2);
     // Above the cameras' footprints and arrows, which would hide a tag that a camera looks at.
     this.drawTags(ctx, X, Y, scale);
@@ -326,6 +417,42 @@ export class TopView {
       ctx.stroke();
     }
     ctx.setLineDash([]);
+  }
+
+  // Each box's x-y footprint, filled, with its number and z extent when it has room; where each
+  // went is left in data-obstacles (CSS pixels) for tests and tools.
+  drawObstacles(ctx, X, Y) {
+    const drawn = [];
+    this.obstacles.forEach((b, k) => {
+      const dragged = this.drag && this.drag.index === k;
+      const dx = dragged ? this.drag.dx : 0;
+      const dy = dragged ? this.drag.dy : 0;
+      const left = X(b.min[0] + dx);
+      const top = Y(b.max[1] + dy);
+      const w = Math.max(2, X(b.max[0] + dx) - left);
+      const h = Math.max(2, Y(b.min[1] + dy) - top);
+      ctx.fillStyle = dragged ? OBSTACLE_DRAG_FILL : OBSTACLE_FILL;
+      ctx.fillRect(left, top, w, h);
+      ctx.strokeStyle = OBSTACLE_EDGE;
+      ctx.lineWidth = 1.5;
+      ctx.setLineDash(dragged ? [4, 3] : []);
+      ctx.strokeRect(left, top, w, h);
+      ctx.setLineDash([]);
+      const label = "#" + (k + 1) + " z " + zRange(b);
+      ctx.font = "bold 11px system-ui, sans-serif";
+      const fits = ctx.measureText(label).width + 6 <= w && h >= 16;
+      const text = fits ? label : "#" + (k + 1);
+      ctx.textAlign = "left";
+      ctx.textBaseline = "top";
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = "#ffffff";
+      const tx = fits ? left + 3 : left + w + 3;
+      ctx.strokeText(text, tx, top + 3);
+      ctx.fillStyle = "#0f172a";
+      ctx.fillText(text, tx, top + 3);
+      drawn.push({ index: k, x: left, y: top, w, h });
+    });
+    this.canvas.dataset.obstacles = JSON.stringify(drawn);
   }
 
   // Each found tag: a square of its edge (at least TAG_MIN_PX), its 1-sigma position uncertainty

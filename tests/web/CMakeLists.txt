@@ -6,7 +6,9 @@ if(PTZCOV_NODE AND PTZCOV_NPM AND PTZCOV_CHROMIUM)
   # web.dashboard: the loop, the controls and the density editor (config without tags);
   # web.dashboard_tags: the found tags, the scan and the snapshots (camsim's tags section).
   # The tags test waits for a full scan (about 20 s in a release build, longer under sanitizers).
-  foreach(entry "dashboard:dashboard.test.mjs:120" "dashboard_tags:tags.test.mjs:180")
+  # web.dashboard_obstacles: adding, dragging and deleting a box (admin; an operator is refused).
+  foreach(entry "dashboard:dashboard.test.mjs:120" "dashboard_tags:tags.test.mjs:180"
+                "dashboard_obstacles:obstacles.test.mjs:120")
     string(REPLACE ":" ";" entry "${entry}")
     list(GET entry 0 name)
     list(GET entry 1 file)

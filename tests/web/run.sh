@@ -8,7 +8,7 @@ if [ ! -d "$here/node_modules/playwright-core" ]; then
   (cd "$here" && npm ci --no-audit --no-fund)
 fi
 if [ "$#" -eq 0 ]; then
-  set -- dashboard.test.mjs tags.test.mjs
+  set -- dashboard.test.mjs tags.test.mjs obstacles.test.mjs
 fi
 files=""
 for f in "$@"; do
