@@ -120,5 +120,44 @@ TEST(ConfigBook, AddsReplacesAndRemovesCameras) {
   EXPECT_FALSE(book.document().contains("density"));
 }
 
+// PUT /obstacles through the book: fields named as in the body, the box at fault for a camera
+// inside it, and a refused list leaving the book as it was. Cameras a at (0.2, 1, 3.8) and b at
+// (4.8, 1, 3.8); cells of 0.5 m.
+TEST(ConfigBook, ObstaclesAreReplacedWholeAndRefusedByTheBodysField) {
+  ConfigBook book(site());
+  const json shelf = json::parse(R"({"min": [2, 2, 0], "max": [3, 4, 2]})");
+  json list = json::array();
+  list.push_back(shelf);
+  book.replace_obstacles(list);
+  EXPECT_EQ(book.obstacles()["obstacles"], list);
+  EXPECT_EQ(book.document()["environment"]["obstacles"], list);
+  ASSERT_EQ(book.config().obstacles.size(), 1u);
+  EXPECT_EQ(book.config().obstacles[0].max[1], 4.0);
+
+  const auto refused = [&](const char* boxes) {
+    return refusal([&] { book.replace_obstacles(json::parse(boxes)); });
+  };
+  EXPECT_EQ(
+      refused(R"([{"min": [2, 2, 0], "max": [3, 4, 2]}, {"min": [1, 1, 0], "max": [2, 0.5, 1]}])"),
+      "invalid obstacles[1].max[1]");
+  EXPECT_EQ(
+      refused(
+          R"([{"min": [1, 1, 0], "max": [2, 2, 1]}, {"min": [4.5, 0.5, 3.5], "max": [5, 1.5, 4]}])"),
+      "invalid obstacles[1]");  // b stands in it
+  EXPECT_EQ(refused(R"([{"min": [0, 0, 0], "max": [5, 6, 4]}])"), "invalid obstacles");
+  EXPECT_EQ(refused(R"([{"min": [1, 1], "max": [2, 2, 1]}])"), "invalid obstacles[0].min");
+  EXPECT_EQ(refused(R"([{"min": [1, 1, 0], "max": [2, 2, 1], "w": 1}])"), "invalid obstacles[0].w");
+  EXPECT_EQ(refused(R"({"min": [1, 1, 0], "max": [2, 2, 1]})"), "invalid obstacles");
+  json many = json::array();
+  for (int k = 0; k < 257; ++k) many.push_back(shelf);
+  EXPECT_EQ(refusal([&] { book.replace_obstacles(many); }), "invalid obstacles");
+  many.erase(many.size() - 1);
+  EXPECT_EQ(refusal([&] { book.replace_obstacles(many); }), "accepted");  // 256 is the cap
+  book.replace_obstacles(list);
+  EXPECT_EQ(book.obstacles()["obstacles"], list);  // as before every refusal
+  book.replace_obstacles(json::array());
+  EXPECT_TRUE(book.config().obstacles.empty());
+}
+
 }  // namespace
 }  // namespace ptzcov

@@ -287,5 +287,44 @@ TEST(Config, TwoDimensionalEnvironmentIsRejected) {
   EXPECT_THROW(daemon::parse_config(c), daemon::ConfigError);
 }
 
+// environment.obstacles in the config file: a camera's mount inside a box and boxes covering
+// every cell centre are problems by field, with the rest.
+TEST(Config, ObstaclesRefuseACameraInsideAndCoveringEveryCell) {
+  json doc =
+      json::parse(std::ifstream(std::string(PTZCOV_SOURCE_DIR) + "/config/ptzcovd.example.json"),
+                  nullptr, true, /*ignore_comments=*/true);
+  const auto fields = [&](const char* boxes) {
+    doc["environment"]["obstacles"] = json::parse(boxes);
+    std::vector<std::string> out;
+    try {
+      const auto config = daemon::parse_config(doc);
+      out.push_back("accepted " + std::to_string(config.obstacles.size()));
+    } catch (const daemon::ConfigError& e) {
+      for (const auto& p : e.problems()) out.push_back(p.field + ": " + p.reason);
+    }
+    return out;
+  };
+  // cam1 stands at [0.15, 1.0833, 3.85].
+  EXPECT_EQ(fields(R"([{"min": [1, 1, 0], "max": [2, 2, 1]}])"),
+            std::vector<std::string>{"accepted 1"});
+  EXPECT_EQ(
+      fields(R"([{"min": [1, 1, 0], "max": [2, 2, 1]}, {"min": [0.15, 1, 3], "max": [1, 2, 4]}])"),
+      std::vector<std::string>{"cameras[0].position: inside environment.obstacles[1] (a "
+                               "camera must stand outside every obstacle)"});
+  // The last free cell centres (z = 3.95) covered by a second box; the camera is below them.
+  EXPECT_EQ(
+      fields(
+          R"([{"min": [0, 0, 0], "max": [5, 6.5, 3.8]}, {"min": [0, 0, 3.9], "max": [5, 6.5, 4]}])"),
+      std::vector<std::string>{"accepted 2"});
+  const auto covered = fields(
+      R"([{"min": [0, 0, 0], "max": [5, 6.5, 3.8]}, {"min": [0, 0, 3.8], "max": [5, 6.5, 4]}])");
+  ASSERT_EQ(covered.size(), 2u);
+  EXPECT_EQ(covered[0],
+            "environment.obstacles: cover every cell centre of the environment (nothing is left to "
+            "cover)");
+  EXPECT_EQ(covered[1].rfind("cameras[0].position: inside environment.obstacles[1]", 0), 0u)
+      << covered[1];
+}
+
 }  // namespace
 }  // namespace ptzcov
