@@ -1,7 +1,9 @@
 // The obstacle editor in a real browser: headless Chromium (playwright-core) on ptzcovd's
-// dashboard while ptzcovd drives three camsim cameras. A box is added through the form (its
-// centre from a click on the map), dragged on the map and deleted, each checked with GET
-// /obstacles over HTTP; an operator's edit is refused and changes nothing. Everything on 127.0.0.1.
+// dashboard while ptzcovd drives three camsim cameras, its config with a shelf in front of cam3.
+// The map shows the shelf; a box is added through the form (its centre from a click on the map),
+// dragged on the map and deleted, each checked with GET /obstacles over HTTP, and a second
+// (operator's) page follows every edit live while its own edit is refused and changes nothing.
+// Everything on 127.0.0.1.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { spawnSync } from "node:child_process";
@@ -16,6 +18,8 @@ import {
 } from "./harness.mjs";
 
 const round = (v) => Math.round(v * 100) / 100;
+// Lists of boxes compared by value (the daemon's JSON has its keys in its own order).
+const boxes = (list) => JSON.stringify((list || []).map((b) => [b.min, b.max]));
 
 test("an admin adds, drags and deletes an obstacle on the map", { timeout: 110000 }, async () => {
   for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
@@ -33,7 +37,11 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
                               { encoding: "utf8", timeout: 20000 });
     assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
     const configFile = path.join(tmp, "ptzcovd.json");
-    fs.writeFileSync(configFile, printed.stdout);
+    const printedConfig = JSON.parse(printed.stdout);
+    // A shelf 1.2 m long and 2.2 m high between cam3 (x 0.15, y 5.42) and the room's middle.
+    const shelf = { min: [1.2, 4.6, 0], max: [2.4, 4.9, 2.2] };
+    printedConfig.environment.obstacles = [shelf];
+    fs.writeFileSync(configFile, JSON.stringify(printedConfig, null, 2));
     const tokenFile = path.join(tmp, "tokens");
     fs.writeFileSync(tokenFile, "admin " + admin + "\noperator " + operator + "\n", { mode: 0o600 });
     await start("camsim", PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--bind", "127.0.0.1"],
@@ -54,7 +62,7 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
       assert.ok(r.ok, method + " " + route + ": " + r.status + " " + text);
       return text ? JSON.parse(text) : null;
     };
-    assert.deepEqual(await api("GET", "/obstacles"), { obstacles: [] });
+    assert.equal(boxes((await api("GET", "/obstacles")).obstacles), boxes([shelf]));
 
     browser = await chromium.launch({
       executablePath: CHROMIUM,
@@ -86,7 +94,10 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
                 async () => (await page.getAttribute("#connection", "data-state")) === "open");
     await until("3 cameras online in the table", async () =>
       (await page.$$eval("#camera-table tbody tr[data-status=online]", (trs) => trs.length)) === 3, 30000);
-    assert.match(await page.textContent("#obstacle-table tbody"), /none/);
+    // The configured shelf: in the table and on the map, where it is.
+    await page.waitForSelector('#obstacle-table tr[data-index="0"]', { timeout: 10000 });
+    assert.match(await page.textContent('#obstacle-table tr[data-index="0"]'), /1\.20 – 2\.40.*4\.60 – 4\.90.*0\.00 – 2\.20/);
+    const drawnAt = async (p = page) => JSON.parse((await p.getAttribute("#topview", "data-obstacles")) || "[]");
 
     // A click on the map sets the form's centre (55 % across, 50 % up); the box goes from there.
     const config = await api("GET", "/config");
@@ -106,20 +117,23 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
     const sameBox = (a, b, tol) => [0, 1, 2].every((k) => near(a.min[k], b.min[k], tol) && near(a.max[k], b.max[k], tol));
     const added = await until("the box in GET /obstacles", async () => {
       const list = (await api("GET", "/obstacles")).obstacles;
-      return list.length === 1 && sameBox(list[0], want, 1e-9) && list[0];
+      return list.length === 2 && sameBox(list[0], shelf, 0) && sameBox(list[1], want, 1e-9) && list[1];
     });
-    await page.waitForSelector('#obstacle-table tr[data-index="0"]', { timeout: 10000 });
-    assert.match(await page.textContent('#obstacle-table tr[data-index="0"]'), /0\.00 – 1\.80/);
-    // The config and the loop have it too, and the map draws it where it is.
-    assert.deepEqual((await api("GET", "/config")).environment.obstacles, [added]);
+    await page.waitForSelector('#obstacle-table tr[data-index="1"]', { timeout: 10000 });
+    assert.match(await page.textContent('#obstacle-table tr[data-index="1"]'), /0\.00 – 1\.80/);
+    // The config and the loop have it too, and the map draws both where they are.
+    assert.equal(boxes((await api("GET", "/config")).environment.obstacles), boxes([shelf, added]));
     await until("the loop to run on it", async () =>
-      JSON.stringify((await api("GET", "/state")).obstacles) === JSON.stringify([added]));
-    const drawnAt = async () => JSON.parse((await page.getAttribute("#topview", "data-obstacles")) || "[]");
+      boxes((await api("GET", "/state")).obstacles) === boxes([shelf, added]));
     const scale = plot.w / (env.max[0] - env.min[0]);
-    const drawn = (await until("the box on the map", async () => {
+    const both = await until("both boxes on the map", async () => {
       const d = await drawnAt();
-      return d.length === 1 && d;
-    }))[0];
+      return d.length === 2 && d;
+    });
+    assert.ok(near(both[0].x, plot.ox + (shelf.min[0] - env.min[0]) * scale, 1), "shelf drawn at x " + both[0].x);
+    assert.ok(near(both[0].y, plot.oy + (env.max[1] - shelf.max[1]) * scale, 1), "shelf drawn at y " + both[0].y);
+    assert.ok(near(both[0].w, (shelf.max[0] - shelf.min[0]) * scale, 1), "shelf drawn width " + both[0].w);
+    const drawn = both[1];
     assert.ok(near(drawn.x, plot.ox + (added.min[0] - env.min[0]) * scale, 1), "drawn at x " + drawn.x);
     assert.ok(near(drawn.w, (added.max[0] - added.min[0]) * scale, 1), "drawn width " + drawn.w);
     assert.ok(near(drawn.h, (added.max[1] - added.min[1]) * scale, 1), "drawn height " + drawn.h);
@@ -132,9 +146,20 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
     await sleep(500);
     await page.screenshot({ path: path.join(OUTPUT, "dashboard-obstacles.png"), fullPage: true });
 
+    // An operator's page, open while the admin edits: it follows the edits over the stream.
+    const other = await context.newPage();
+    watch(other);
+    await other.goto(origin + "/#token=" + operator);
+    await other.waitForSelector('#obstacle-table tr[data-index="1"]', { timeout: 10000 });
+    await until("the operator's page to connect",
+                async () => (await other.getAttribute("#connection", "data-state")) === "open");
+
     // Drag it 1 m along +x and 0.5 m along -y with "drag boxes on the map" ticked.
     await page.check("#obstacle-drag");
-    // Ticking it scrolled the page down to the panel: back to the map.
+    // Ticking it scrolled the page down to the panel: back to the map. The "added" banner would
+    // fade mid-drag and move the map up under the mouse: dismissed first.
+    // (Clicked from the page: a click through Playwright would wait for a banner that just faded.)
+    await page.evaluate(() => document.getElementById("banner-close").click());
     await page.evaluate(() => window.scrollTo(0, 0));
     await sleep(100);
     const box = await page.locator("#topview").boundingBox();
@@ -145,7 +170,7 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
     await page.mouse.up();
     const moved = await until("the moved box in GET /obstacles", async () => {
       const list = (await api("GET", "/obstacles")).obstacles;
-      return list.length === 1 && !near(list[0].min[0], added.min[0], 1e-9) && list[0];
+      return list.length === 2 && !near(list[1].min[0], added.min[0], 1e-9) && list[1];
     });
     const px = 1 / scale + 0.011;  // a pixel, and the centimetre the move is rounded to
     assert.ok(near(moved.min[0] - added.min[0], 1.0, px), "moved by x " + (moved.min[0] - added.min[0]));
@@ -157,37 +182,41 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
     assert.equal(Number(await page.inputValue("#obstacle-form input[name=x]")), cx);
     await until("the map to show it moved", async () => {
       const d = await drawnAt();
-      return d.length === 1 && near(d[0].x, plot.ox + (moved.min[0] - env.min[0]) * scale, 1);
+      return d.length === 2 && near(d[1].x, plot.ox + (moved.min[0] - env.min[0]) * scale, 1);
     });
     // The coverage picture is fetched again once the loop has run on the moved box.
     await until("the coverage picture of the moved box", async () =>
-      (await page.getAttribute("#topview", "data-coverage-obstacles")) === JSON.stringify([moved]), 30000);
+      boxes(JSON.parse((await page.getAttribute("#topview", "data-coverage-obstacles")) || "[]")) ===
+      boxes([shelf, moved]), 30000);
     await sleep(300);
     await page.screenshot({ path: path.join(OUTPUT, "dashboard-obstacles-moved.png"), fullPage: true });
 
-    // An operator sees the box, but deleting it is refused (403) and nothing changes.
-    const other = await context.newPage();
-    watch(other);
-    await other.goto(origin + "/#token=" + operator);
-    await other.waitForSelector('#obstacle-table tr[data-index="0"]', { timeout: 10000 });
+    // The operator's page has the move, live; deleting the box from it is refused (403) and
+    // nothing changes.
+    await until("the operator's map to show the move", async () => {
+      const d = await drawnAt(other);
+      return d.length === 2 && near(d[1].x, plot.ox + (moved.min[0] - env.min[0]) * scale, 1);
+    });
     expectedStatus = 403;
     const refused = other.waitForResponse((r) => r.url().endsWith("/api/v1/obstacles") && r.request().method() === "PUT",
                                           { timeout: 10000 });
-    await other.click('#obstacle-table tr[data-index="0"] button');
+    await other.click('#obstacle-table tr[data-index="1"] button');
     assert.equal((await refused).status(), 403);
     await until("the banner to explain the 403", async () =>
       /403/.test(await other.textContent("#banner-text")) && /obstacles need admin/.test(await other.textContent("#banner-text")));
     await sleep(200);
     expectedStatus = 0;
-    assert.deepEqual((await api("GET", "/obstacles")).obstacles, [moved]);
-    await other.waitForSelector('#obstacle-table tr[data-index="0"]', { timeout: 10000 });
-    await other.close();
+    assert.equal(boxes((await api("GET", "/obstacles")).obstacles), boxes([shelf, moved]));
+    await other.waitForSelector('#obstacle-table tr[data-index="1"]', { timeout: 10000 });
 
-    // The admin deletes it from its row.
-    await page.click('#obstacle-table tr[data-index="0"] button');
-    await until("no box in GET /obstacles", async () => (await api("GET", "/obstacles")).obstacles.length === 0);
-    await page.waitForSelector('#obstacle-table tr[data-index="0"]', { state: "detached", timeout: 10000 });
-    await until("the map without it", async () => (await drawnAt()).length === 0);
+    // The admin deletes it from its row; the shelf stays, on both pages.
+    await page.click('#obstacle-table tr[data-index="1"] button');
+    await until("only the shelf in GET /obstacles", async () =>
+      boxes((await api("GET", "/obstacles")).obstacles) === boxes([shelf]));
+    await page.waitForSelector('#obstacle-table tr[data-index="1"]', { state: "detached", timeout: 10000 });
+    await until("the map without it", async () => (await drawnAt()).length === 1);
+    await until("the operator's map without it", async () => (await drawnAt(other)).length === 1);
+    await other.close();
 
     assert.deepEqual(consoleErrors, [], "console errors");
     assert.deepEqual(outside, [], "requests that left the origin");
