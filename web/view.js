@@ -444,11 +444,14 @@ export class TopView {
       const text = fits ? label : "#" + (k + 1);
       ctx.textAlign = "left";
       ctx.textBaseline = "top";
-      ctx.lineWidth = 3;
-      ctx.strokeStyle = "#ffffff";
+      // Inside: white on the slate; beside it: dark with a white halo, like the cameras' names.
       const tx = fits ? left + 3 : left + w + 3;
-      ctx.strokeText(text, tx, top + 3);
-      ctx.fillStyle = "#0f172a";
+      if (!fits) {
+        ctx.lineWidth = 3;
+        ctx.strokeStyle = "#ffffff";
+        ctx.strokeText(text, tx, top + 3);
+      }
+      ctx.fillStyle = fits ? "#ffffff" : "#0f172a";
       ctx.fillText(text, tx, top + 3);
       drawn.push({ index: k, x: left, y: top, w, h });
     });
