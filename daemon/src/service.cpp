@@ -328,8 +328,13 @@ json Service::coverage(std::int64_t max_cells) const {
   // A coarser site over the same box and density when the site's own raster would be too big.
   std::optional<coverage::Site> sampled;
   if (resolution != g.resolution()) {
-    sampled.emplace(coverage::Grid(g.min(), g.max(), resolution), snap->site->density(),
-                    snap->site->obstacles());
+    try {
+      sampled.emplace(coverage::Grid(g.min(), g.max(), resolution), snap->site->density(),
+                      snap->site->obstacles());
+    } catch (const std::invalid_argument&) {
+      // Every centre of the coarse grid fell inside a box.
+      throw invalid("max_cells", "too few cells to sample the site around its obstacles");
+    }
   }
   const coverage::Site& site = sampled ? *sampled : *snap->site;
   coverage::Diagram d;

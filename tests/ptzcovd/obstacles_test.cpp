@@ -246,6 +246,20 @@ TEST(PtzcovdObstacles, AnEditWakesTheLoopAndTheRasterHonoursTheBoxes) {
   std::cout << "at rest at iteration " << rested << ", woken to " << (*woken)["iteration"]
             << "; shelf cells " << in_shelf << ", cells owned " << owned
             << ", cells hidden from some camera " << hidden_from_some << "\n";
+
+  // A raster sampled so coarsely that its one cell centre lies in a box is a 400 naming
+  // max_cells, not a failure of the server.
+  const Eigen::VectorXd lo = test::vec(raster["min"]), hi = test::vec(raster["max"]);
+  const Eigen::VectorXd mid = 0.5 * (lo + hi);
+  json pillar = json::array({{{"min", {mid[0] - 0.2, mid[1] - 0.2, lo[2]}},
+                              {"max", {mid[0] + 0.2, mid[1] + 0.2, hi[2]}}}});
+  ASSERT_EQ(test::http(port, "PUT", kObstacles, body_of(pillar).dump()).status, 200);
+  ASSERT_TRUE(test::wait_for_state(
+      port, [&](const json& s) { return s["obstacles"] == pillar; }, 15s));
+  const auto coarse = test::http(port, "GET", "/api/v1/coverage?max_cells=1");
+  EXPECT_EQ(coarse.status, 400) << coarse.body;
+  EXPECT_NE(coarse.body.find("max_cells"), std::string::npos) << coarse.body;
+  EXPECT_EQ(test::http(port, "GET", "/api/v1/coverage").status, 200);
 }
 
 TEST(PtzcovdObstacles, CheckConfigNamesTheObstacleField) {
