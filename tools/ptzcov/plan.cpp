@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "guarded.hpp"
 #include "planner.hpp"
 #include "ptzcov/cli/args.hpp"
 #include "ptzcov/coverage/engine.hpp"
@@ -76,15 +77,10 @@ json pose(const std::string& id, const coverage::Camera& cam) {
   return j;
 }
 
-int fail(const std::string& message) {
-  std::fprintf(stderr, "ptzcov plan: %s\n", message.c_str());
-  return 2;
-}
-
 }  // namespace
 
 int run_plan(Args args) {
-  try {
+  return run_guarded("plan", [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     const ArgReader reader(args,
                            {"--candidates", "--cameras", "--iterations", "--tolerance-deg",
@@ -184,19 +180,7 @@ int run_plan(Args args) {
     std::fwrite(text.data(), 1, text.size(), stdout);
     std::fputc('\n', stdout);
     return 0;
-  } catch (const UsageError& e) {
-    return fail(std::string(e.what()) + " (see ptzcov plan --help)");
-  } catch (const fields::FieldError& e) {
-    return fail(e.what());
-  } catch (const render::RenderError& e) {
-    return fail(e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(e.what());
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory (lower the resolution or --max-cells)");
-  } catch (const std::exception& e) {
-    return fail(std::string("internal error: ") + e.what());
-  }
+  });
 }
 
 }  // namespace ptzcov::cli

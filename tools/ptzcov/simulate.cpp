@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "guarded.hpp"
 #include "ptzcov/camsim/scene.hpp"
 #include "ptzcov/cli/args.hpp"
 #include "ptzcov/coverage/engine.hpp"
@@ -68,15 +69,10 @@ void model_scene_cameras(const std::string& text, scenario::Scenario& sc) {
   }
 }
 
-int fail(const std::string& message) {
-  std::fprintf(stderr, "ptzcov simulate: %s\n", message.c_str());
-  return 2;
-}
-
 }  // namespace
 
 int run_simulate(Args args) {
-  try {
+  return run_guarded("simulate", [&]() -> int {
     const ArgReader reader(args,
                            {"--iterations", "--law", "--dt", "--kv", "--ka", "--render",
                             "--max-cells", "--threads", "--render-width"},
@@ -138,20 +134,7 @@ int run_simulate(Args args) {
     std::fwrite(out.data(), 1, out.size(), stdout);
     std::fputc('\n', stdout);
     return 0;
-  } catch (const UsageError& e) {
-    return fail(std::string(e.what()) + " (see ptzcov simulate --help)");
-  } catch (const fields::FieldError& e) {  // the scenario's, and a scene's
-    return fail(e.what());
-  } catch (const render::RenderError& e) {
-    return fail(e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(e.what());
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory (lower the resolution or --max-cells)");
-  } catch (const std::exception& e) {
-    // Every input error above is typed; this is the net under them, never a crash.
-    return fail(std::string("internal error: ") + e.what());
-  }
+  });
 }
 
 }  // namespace ptzcov::cli
