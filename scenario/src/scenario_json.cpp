@@ -120,12 +120,19 @@ std::vector<coverage::Obstacle> parse_obstacles(const json& doc, const std::stri
 coverage::Site make_site(coverage::Grid grid, coverage::Density density,
                          std::vector<coverage::Obstacle> obstacles,
                          const std::string& obstacles_path) {
-  const bool any = !obstacles.empty();
   try {
     return coverage::Site(std::move(grid), std::move(density), std::move(obstacles));
   } catch (const std::invalid_argument& e) {
-    if (any) throw ScenarioError(obstacles_path, "cover every cell centre of the environment");
-    throw ScenarioError("density", e.what());
+    // The core names its field "obstacles..." or the density's; the document's path replaces
+    // the former.
+    const std::string message = e.what();
+    const std::string core = "obstacles";
+    const auto colon = message.find(": ");
+    if (message.rfind(core, 0) == 0 && colon != std::string::npos) {
+      throw ScenarioError(obstacles_path + message.substr(core.size(), colon - core.size()),
+                          message.substr(colon + 2));
+    }
+    throw ScenarioError("density", message);
   }
 }
 

@@ -1,14 +1,28 @@
 #include "guarded.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 
 #include "ptzcov/cli/args.hpp"
 #include "ptzcov/fields/field_error.hpp"
 #include "ptzcov/render/render.hpp"
+#include "ptzcov/scenario/scenario.hpp"
 
 namespace ptzcov::cli {
+
+std::string read_input_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw scenario::ScenarioError(path, std::string("cannot read: ") + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw scenario::ScenarioError(path, "read error");
+  return buffer.str();
+}
 
 int command_error(const std::string& command, const std::string& message) {
   std::fprintf(stderr, "ptzcov %s: %s\n", command.c_str(), message.c_str());

@@ -1,10 +1,14 @@
-// The offline commands' error contract: every input error is one line on stderr and exit 2.
+// The offline commands' input and error contract: files read whole, every input error one line
+// on stderr and exit 2.
 #pragma once
 
 #include <functional>
 #include <string>
 
 namespace ptzcov::cli {
+
+// The file's bytes; a scenario::ScenarioError naming the path when it cannot be read.
+std::string read_input_file(const std::string& path);
 
 // "ptzcov COMMAND: MESSAGE" on stderr; returns 2.
 int command_error(const std::string& command, const std::string& message);

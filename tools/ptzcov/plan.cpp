@@ -1,13 +1,9 @@
 // ptzcov plan: chooses N of a site's candidate camera mounts and prints them with their converged
 // poses and H as JSON.
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -49,15 +45,6 @@ constexpr const char* kUsage =
     "  --render-width PX  picture width (default 800)\n"
     "  --max-cells N      cell budget (default 50000000)\n"
     "  --threads N        worker threads (default: one per core; results do not depend on it)\n";
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw scenario::ScenarioError(path, std::string("cannot read: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw scenario::ScenarioError(path, "read error");
-  return buffer.str();
-}
 
 json vec(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
@@ -110,11 +97,11 @@ int run_plan(Args args) {
         static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
 
     const std::string& scenario_path = reader.positional()[0];
-    const json doc = fields::parse(read_file(scenario_path), "(document)");
+    const json doc = fields::parse(read_input_file(scenario_path), "(document)");
     scenario::Scenario sc = scenario::parse_scenario(doc, parse);
     coverage::SensingParams defaults;  // the model's, which candidates inherit
     scenario::parse_model(doc.at("model"), "model", defaults);
-    const json candidates_doc = fields::parse(read_file(*candidates_path), *candidates_path);
+    const json candidates_doc = fields::parse(read_input_file(*candidates_path), *candidates_path);
     std::vector<plan::Candidate> candidates;
     try {
       candidates = plan::parse_candidates(candidates_doc, sc.site, defaults, sc.ids);

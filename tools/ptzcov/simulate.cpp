@@ -1,13 +1,9 @@
 // ptzcov simulate: runs a coverage law offline on a scenario and prints the spec's result JSON.
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -44,15 +40,6 @@ constexpr const char* kUsage =
     "                   is the one camsim serves, limited by its lens and pan/tilt ranges (not\n"
     "                   by a 'limits' field) and starting from the reachable pose nearest its\n"
     "                   view\n";
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw scenario::ScenarioError(path, std::string("cannot read: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw scenario::ScenarioError(path, "read error");
-  return buffer.str();
-}
 
 // A camsim scene's cameras as ptzcovd models them on camsim: the calibration camsim builds
 // from the scene, read through the daemon's own mapping, starting where camsim starts them,
@@ -111,7 +98,7 @@ int run_simulate(Args args) {
     const int render_width =
         static_cast<int>(reader.integer("--render-width", 64, 8192).value_or(800));
 
-    const std::string text = read_file(reader.positional()[0]);
+    const std::string text = read_input_file(reader.positional()[0]);
     scenario::Scenario sc = scenario::parse_scenario_text(text, parse);
     if (reader.has("--scene")) model_scene_cameras(text, sc);
     coverage::Engine engine({.threads = threads});
