@@ -8,18 +8,17 @@ import { randomBytes } from "node:crypto";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { chromium } from "playwright-core";
 import {
-  CHROMIUM, OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop, tmpDirs,
+  assertProgramsExist,
+  offlineBrowser,
+  OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop, tmpDirs,
   until,
 } from "./harness.mjs";
 
 // ---- the test ------------------------------------------------------------------------------
 
 test("the dashboard shows the live loop and steers it", { timeout: 110000 }, async () => {
-  for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
-    assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
-  }
+  assertProgramsExist();
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-"));
   tmpDirs.add(tmp);
   fs.mkdirSync(OUTPUT, { recursive: true });
@@ -56,20 +55,9 @@ test("the dashboard shows the live loop and steers it", { timeout: 110000 }, asy
       return text ? JSON.parse(text) : null;
     };
 
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      headless: true,
-      // As root (CI) Chromium refuses its sandbox; the page is our own, on loopback.
-      args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking"],
-    });
-    const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
-    const outside = [];
-    await context.route("**/*", (route) => {
-      const url = route.request().url();
-      if (url.startsWith(origin + "/") || url.startsWith("data:")) return route.continue();
-      outside.push(url);
-      return route.abort();
-    });
+    const session = await offlineBrowser(origin, { allowData: true });
+    browser = session.browser;
+    const { context, outside } = session;
     const page = await context.newPage();
     const consoleErrors = [];
     let daemonDown = false;  // while it restarts, the browser may log the refused connections

@@ -8,6 +8,8 @@ import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
+import { chromium } from "playwright-core";
+
 export const HERE = path.dirname(fileURLToPath(import.meta.url));
 export const SOURCE = process.env.PTZCOV_SOURCE_DIR || path.resolve(HERE, "../..");
 export const PTZCOV = process.env.PTZCOV_BIN || path.join(SOURCE, "build/tools/ptzcov/ptzcov");
@@ -16,6 +18,33 @@ export const CHROMIUM = process.env.PTZCOV_CHROMIUM || "/usr/bin/chromium";
 export const OUTPUT = process.env.PTZCOV_TEST_OUTPUT || os.tmpdir();
 export const SCENE = path.join(SOURCE, "config/demo-scene.json");
 export const WEB_ROOT = path.join(SOURCE, "web");
+
+// The programs every browser test runs: a missing one is a clear failure, not a spawn error.
+export function assertProgramsExist() {
+  for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
+    assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
+  }
+}
+
+// Headless Chromium whose pages may reach `origin` only (and data: URLs with allowData): the
+// dashboard must work on a site network with no way out. `outside` lists what was refused.
+export async function offlineBrowser(origin, { allowData = false } = {}) {
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    // As root (CI) Chromium refuses its sandbox; the page is our own, on loopback.
+    args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking"],
+  });
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const outside = [];
+  await context.route("**/*", (route) => {
+    const url = route.request().url();
+    if (url.startsWith(origin + "/") || (allowData && url.startsWith("data:"))) return route.continue();
+    outside.push(url);
+    return route.abort();
+  });
+  return { browser, context, outside };
+}
 
 // ---- child processes: every one is killed on every way out -------------------------------
 

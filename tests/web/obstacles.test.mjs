@@ -11,9 +11,10 @@ import { randomBytes } from "node:crypto";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { chromium } from "playwright-core";
 import {
-  CHROMIUM, OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, tmpDirs,
+  assertProgramsExist,
+  offlineBrowser,
+  OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, tmpDirs,
   until,
 } from "./harness.mjs";
 
@@ -22,9 +23,7 @@ const round = (v) => Math.round(v * 100) / 100;
 const boxes = (list) => JSON.stringify((list || []).map((b) => [b.min, b.max]));
 
 test("an admin adds, drags and deletes an obstacle on the map", { timeout: 110000 }, async () => {
-  for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
-    assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
-  }
+  assertProgramsExist();
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-obstacles-"));
   tmpDirs.add(tmp);
   fs.mkdirSync(OUTPUT, { recursive: true });
@@ -64,19 +63,9 @@ test("an admin adds, drags and deletes an obstacle on the map", { timeout: 11000
     };
     assert.equal(boxes((await api("GET", "/obstacles")).obstacles), boxes([shelf]));
 
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      headless: true,
-      args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking"],
-    });
-    const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
-    const outside = [];
-    await context.route("**/*", (route) => {
-      const url = route.request().url();
-      if (url.startsWith(origin + "/") || url.startsWith("data:")) return route.continue();
-      outside.push(url);
-      return route.abort();
-    });
+    const session = await offlineBrowser(origin, { allowData: true });
+    browser = session.browser;
+    const { context, outside } = session;
     const consoleErrors = [];
     let expectedStatus = 0;  // a refusal the test asks for, which the browser logs
     const watch = (p) => {

@@ -8,9 +8,10 @@ import { randomBytes } from "node:crypto";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { chromium } from "playwright-core";
 import {
-  CHROMIUM, OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop,
+  assertProgramsExist,
+  offlineBrowser,
+  OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop,
   tmpDirs, until,
 } from "./harness.mjs";
 
@@ -18,9 +19,7 @@ import {
 const COLOURS = ["rgb(220, 40, 40)", "rgb(30, 100, 200)", "rgb(40, 160, 40)"];
 
 test("the dashboard draws the found tags, follows the scan and shows the snapshots", { timeout: 170000 }, async () => {
-  for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
-    assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
-  }
+  assertProgramsExist();
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-tags-"));
   tmpDirs.add(tmp);
   fs.mkdirSync(OUTPUT, { recursive: true });
@@ -58,19 +57,9 @@ test("the dashboard draws the found tags, follows the scan and shows the snapsho
       return text ? JSON.parse(text) : null;
     };
 
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      headless: true,
-      args: ["--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking"],
-    });
-    const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
-    const outside = [];
-    await context.route("**/*", (route) => {
-      const url = route.request().url();
-      if (url.startsWith(origin + "/")) return route.continue();
-      outside.push(url);
-      return route.abort();
-    });
+    const session = await offlineBrowser(origin);
+    browser = session.browser;
+    const { context, outside } = session;
     const page = await context.newPage();
     const consoleErrors = [];
     page.on("console", (m) => {
