@@ -3,14 +3,14 @@
 // daemon's own API. Everything runs on 127.0.0.1; the page may load nothing else.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import { randomBytes } from "node:crypto";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
 import {
   assertProgramsExist,
   offlineBrowser,
+  printedConfig,
+  scratchDir,
   OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop, tmpDirs,
   until,
 } from "./harness.mjs";
@@ -19,18 +19,14 @@ import {
 
 test("the dashboard shows the live loop and steers it", { timeout: 110000 }, async () => {
   assertProgramsExist();
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-"));
-  tmpDirs.add(tmp);
-  fs.mkdirSync(OUTPUT, { recursive: true });
+  const tmp = scratchDir("ptzcov-web-");
   const token = randomBytes(18).toString("hex");
   let browser = null;
   try {
     const base = await freePortBase(3);
-    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config", "--no-tags"],
-                              { encoding: "utf8", timeout: 20000 });
-    assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
+    const printed = printedConfig(base, ["--no-tags"]);
     const configFile = path.join(tmp, "ptzcovd.json");
-    fs.writeFileSync(configFile, printed.stdout);
+    fs.writeFileSync(configFile, JSON.stringify(printed, null, 2));
     const tokenFile = path.join(tmp, "tokens");
     fs.writeFileSync(tokenFile, "admin " + token + "\n", { mode: 0o600 });
 

@@ -1,7 +1,7 @@
 // What the dashboard's browser tests share: where the binaries and the page are, child
 // processes that are killed on every way out, free loopback ports, and polling with a deadline.
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
+import { spawn, spawnSync } from "node:child_process";
 import fs from "node:fs";
 import net from "node:net";
 import os from "node:os";
@@ -24,6 +24,23 @@ export function assertProgramsExist() {
   for (const [what, file] of [["PTZCOV_BIN", PTZCOV], ["PTZCOVD_BIN", PTZCOVD], ["chromium", CHROMIUM]]) {
     assert.ok(fs.existsSync(file), what + ": " + file + " does not exist");
   }
+}
+
+// A test's own directory under the system's temporary one, removed on the way out; the
+// output directory (screenshots) is made too.
+export function scratchDir(prefix) {
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), prefix));
+  tmpDirs.add(tmp);
+  fs.mkdirSync(OUTPUT, { recursive: true });
+  return tmp;
+}
+
+// The daemon configuration camsim prints for the demo scene's cameras at `base`, parsed.
+export function printedConfig(base, extra = []) {
+  const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config", ...extra],
+                            { encoding: "utf8", timeout: 20000 });
+  assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
+  return JSON.parse(printed.stdout);
 }
 
 // Headless Chromium whose pages may reach `origin` only (and data: URLs with allowData): the

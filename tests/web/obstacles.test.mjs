@@ -6,14 +6,14 @@
 // Everything on 127.0.0.1.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import { randomBytes } from "node:crypto";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
 import {
   assertProgramsExist,
   offlineBrowser,
+  printedConfig,
+  scratchDir,
   OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, tmpDirs,
   until,
 } from "./harness.mjs";
@@ -24,23 +24,18 @@ const boxes = (list) => JSON.stringify((list || []).map((b) => [b.min, b.max]));
 
 test("an admin adds, drags and deletes an obstacle on the map", { timeout: 110000 }, async () => {
   assertProgramsExist();
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-obstacles-"));
-  tmpDirs.add(tmp);
-  fs.mkdirSync(OUTPUT, { recursive: true });
+  const tmp = scratchDir("ptzcov-web-obstacles-");
   const admin = randomBytes(18).toString("hex");
   const operator = randomBytes(18).toString("hex");
   let browser = null;
   try {
     const base = await freePortBase(3);
-    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config", "--no-tags"],
-                              { encoding: "utf8", timeout: 20000 });
-    assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
     const configFile = path.join(tmp, "ptzcovd.json");
-    const printedConfig = JSON.parse(printed.stdout);
+    const printed = printedConfig(base, ["--no-tags"]);
     // A shelf 1.2 m long and 2.2 m high between cam3 (x 0.15, y 5.42) and the room's middle.
     const shelf = { min: [1.2, 4.6, 0], max: [2.4, 4.9, 2.2] };
-    printedConfig.environment.obstacles = [shelf];
-    fs.writeFileSync(configFile, JSON.stringify(printedConfig, null, 2));
+    printed.environment.obstacles = [shelf];
+    fs.writeFileSync(configFile, JSON.stringify(printed, null, 2));
     const tokenFile = path.join(tmp, "tokens");
     fs.writeFileSync(tokenFile, "admin " + admin + "\noperator " + operator + "\n", { mode: 0o600 });
     await start("camsim", PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--bind", "127.0.0.1"],

@@ -3,14 +3,14 @@
 // find the demo room's two tags), and the page is checked against the daemon's own API.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import { randomBytes } from "node:crypto";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
 import {
   assertProgramsExist,
   offlineBrowser,
+  printedConfig,
+  scratchDir,
   OUTPUT, PTZCOV, PTZCOVD, SCENE, WEB_ROOT, freePortBase, killAll, near, sleep, start, stop,
   tmpDirs, until,
 } from "./harness.mjs";
@@ -20,17 +20,12 @@ const COLOURS = ["rgb(220, 40, 40)", "rgb(30, 100, 200)", "rgb(40, 160, 40)"];
 
 test("the dashboard draws the found tags, follows the scan and shows the snapshots", { timeout: 170000 }, async () => {
   assertProgramsExist();
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "ptzcov-web-tags-"));
-  tmpDirs.add(tmp);
-  fs.mkdirSync(OUTPUT, { recursive: true });
+  const tmp = scratchDir("ptzcov-web-tags-");
   const token = randomBytes(18).toString("hex");
   let browser = null;
   try {
     const base = await freePortBase(3);
-    const printed = spawnSync(PTZCOV, ["camsim", SCENE, "--port-base", String(base), "--print-config"],
-                              { encoding: "utf8", timeout: 20000 });
-    assert.equal(printed.status, 0, "camsim --print-config: " + printed.stderr);
-    const config = JSON.parse(printed.stdout);
+    const config = printedConfig(base);
     assert.ok(config.tags && config.tags.scan && config.tags.scan.on_start, "printed config without a scan on start");
     assert.deepEqual(config.density.gaussians, [], "the printed density must not hand over the tags");
     // Cameras at rest look again every 2 s: the snapshots keep changing after the scan.
