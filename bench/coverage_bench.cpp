@@ -56,6 +56,7 @@ void SightSets(benchmark::State& state, const std::string& file) {
   }
   state.counters["cells"] = static_cast<double>(sc.site.grid().cell_count());
   state.counters["boxes"] = static_cast<double>(sc.site.obstacles().size());
+  state.counters["cameras"] = static_cast<double>(positions.size());
   state.counters["kib"] = static_cast<double>(bytes) / 1024.0;
   state.counters["threads"] = engine.threads();
 }

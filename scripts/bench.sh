@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$PTZCOV_BUILD_DIR/bench/coverage_bench" --benchmark_format=json --benchmark_min_time=1 \
   --benchmark_repetitions=5 > "$tmp/cpp.json"
 /usr/bin/python3 "$root/bench/numpy_baseline.py" "${1:-3}" "$root"/bench/scenarios/*.json > "$tmp/numpy.jsonl"
-/usr/bin/python3 - "$tmp/cpp.json" "$tmp/numpy.jsonl" "$root/bench/scenarios" <<'PY'
+/usr/bin/python3 - "$tmp/cpp.json" "$tmp/numpy.jsonl" <<'PY'
 import json, sys
 # Best of the repetitions on both sides: the least disturbed run of each.
 cpp, sight = {}, {}
@@ -23,7 +23,8 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
         continue
     parts = b["run_name"].split("/")
     if parts[0] == "sight_sets":
-        sight[parts[1]] = min(sight.get(parts[1], float("inf")), b["real_time"])
+        best = sight.get(parts[1], (float("inf"),))[0]
+        sight[parts[1]] = (min(best, b["real_time"]), int(b["cells"]), int(b["cameras"]))
         continue
     case, sensing = parts[:2]
     run = (b["real_time"], b["per_visit"] * 1e9, int(b["threads"]))
@@ -44,9 +45,6 @@ print("|---|---:|---:|---:|---:|---:|")
 for r in rows:
     case = r["case"].removesuffix(".json")
     if case in sight and r["sensing"] == "limited":
-        sc = json.load(open(f"{sys.argv[3]}/{case}.json"))
-        n = 1
-        for k in sc["environment"]["resolution"]:
-            n *= k
-        print(f"| {case.removesuffix('_20boxes')}, {len(sc['cameras'])} cameras | {n} | {r['obstacles']} | {sight[case]:.1f} | {r['sight_ms']:.0f} | {r['sight_ms'] / sight[case]:.0f}x |")
+        ms, cells, cameras = sight[case]
+        print(f"| {case.removesuffix('_20boxes')}, {cameras} cameras | {cells} | {r['obstacles']} | {ms:.1f} | {r['sight_ms']:.0f} | {r['sight_ms'] / ms:.0f}x |")
 PY

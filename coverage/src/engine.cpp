@@ -166,6 +166,8 @@ std::vector<const SightSet*> Engine::sight_sets_for(const Site& site,
   ++cache.clock;
   std::vector<Eigen::VectorXd> missing;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
+    // A cached position was checked when its set was built.
+    if (cache.find(cameras[i].position) != nullptr) continue;
     const auto& boxes = site.obstacles();
     for (std::size_t k = 0; k < boxes.size(); ++k) {
       if (contains(boxes[k], cameras[i].position)) {
@@ -173,8 +175,7 @@ std::vector<const SightSet*> Engine::sight_sets_for(const Site& site,
                                     "].position: inside obstacles[" + std::to_string(k) + "]");
       }
     }
-    if (cache.find(cameras[i].position) == nullptr &&
-        std::find(missing.begin(), missing.end(), cameras[i].position) == missing.end()) {
+    if (std::find(missing.begin(), missing.end(), cameras[i].position) == missing.end()) {
       missing.push_back(cameras[i].position);
     }
   }
