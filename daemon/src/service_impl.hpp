@@ -5,6 +5,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -92,6 +93,10 @@ struct Service::Impl {
   void publish(const IterationReport* report, const DaemonConfig& config, const ControlLoop* loop,
                Publication kind);
   void broadcast(std::shared_ptr<const std::string> message);
+  // Builds the message under delivery_mutex, then sends it: of two such messages, the one built
+  // later is delivered later. A document read from state other threads change (the scan's
+  // progress, advanced by every camera's thread at once) needs this; a prebuilt one does not.
+  void broadcast_built(const std::function<std::shared_ptr<const std::string>()>& build);
   // The loop's tag work (service_tags.cpp): the scan, which the loop waits for; the operators'
   // density with the tags' components added; the stream's "tags" and "scan" messages.
   void scan_tags();
@@ -113,7 +118,8 @@ struct Service::Impl {
   // - A writer: write_mutex, then mutex (copy, install), then delivery_mutex > snapshot_mutex
   //   (broadcast), each released before the next but write_mutex.
   // - The loop: mutex for its decisions, released before it iterates or publishes; publishing
-  //   takes delivery_mutex > snapshot_mutex.
+  //   takes delivery_mutex first and builds the state under it (> mutex for the flags, then
+  //   snapshot_mutex), so a state and a scan message reach subscribers in the order they were read.
   // - Readers: one of mutex, snapshot_mutex or raster_mutex alone (the last with picture_mutex).
   mutable std::mutex write_mutex;  // one writer at a time: validate, save, install
   mutable std::mutex mutex;        // accepted, control flags

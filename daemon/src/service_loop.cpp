@@ -219,6 +219,8 @@ void Service::Impl::run(std::int64_t seen_config, std::int64_t seen_density) {
 
 void Service::Impl::publish(const IterationReport* report, const DaemonConfig& config,
                             const ControlLoop* control_loop, Publication kind) {
+  // Held from the first read: the state's revision, tags and scan are read in delivery order.
+  std::lock_guard order(delivery_mutex);
   StateFlags flags;
   {
     std::lock_guard lock(mutex);
@@ -272,7 +274,6 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
         stream_message(MessageType::kControl, {{"state", snap->state}, {"paused", flags.paused}}));
   }
 
-  std::lock_guard order(delivery_mutex);
   std::vector<Subscriber> targets;
   {
     std::lock_guard lock(snapshot_mutex);
@@ -302,7 +303,13 @@ void Service::Impl::publish(const IterationReport* report, const DaemonConfig& c
 }
 
 void Service::Impl::broadcast(std::shared_ptr<const std::string> text) {
+  broadcast_built([&text] { return std::move(text); });
+}
+
+void Service::Impl::broadcast_built(
+    const std::function<std::shared_ptr<const std::string>()>& build) {
   std::lock_guard order(delivery_mutex);
+  std::shared_ptr<const std::string> text = build();
   std::vector<Subscriber> targets;
   {
     std::lock_guard lock(snapshot_mutex);

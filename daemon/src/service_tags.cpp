@@ -40,11 +40,15 @@ coverage::Density Service::Impl::with_tags(coverage::Density density) const {
 }
 
 void Service::Impl::announce_tags() {
-  broadcast(stream_message(MessageType::kTags, {{"tags", tags.tags_list()}}));
+  broadcast_built([this] {
+    return stream_message(MessageType::kTags, {{"tags", tags.tags_list()}});
+  });
 }
 
 void Service::Impl::announce_scan() {
-  broadcast(stream_message(MessageType::kScan, {{"scan", tags.scan_document()}}));
+  broadcast_built([this] {
+    return stream_message(MessageType::kScan, {{"scan", tags.scan_document()}});
+  });
 }
 
 }  // namespace ptzcov::daemon

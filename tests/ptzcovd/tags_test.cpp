@@ -97,7 +97,12 @@ TEST(PtzcovdTags, ScansFindsBothTagsAndComesToRestWhereTheSimulatorPredicts) {
     if ((*m)["type"] == "scan") {
       scanning |= (*m)["scan"]["state"] == "scanning";
       done |= (*m)["scan"]["state"] == "done";
-      views = std::max(views, (*m)["scan"]["views_done"].get<int>());
+      // The stream tells the views in the order they were done, whichever camera did them.
+      const int now = (*m)["scan"]["views_done"].get<int>();
+      if ((*m)["scan"]["state"] == "scanning") {
+        EXPECT_GE(now, views) << "scan progress went back";
+      }
+      views = std::max(views, now);
     }
     if ((*m)["type"] == "tags") found |= (*m)["tags"].size() == 2;
     if ((*m)["type"] == "iteration") break;
