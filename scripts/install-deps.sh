@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev
   clang libclang-rt-14-dev
   python3-numpy
+  python3-websocket
   nodejs
   wrk
   curl
