@@ -30,29 +30,56 @@ test("every fenced block of docs/ is marked with a kind a test runs", () => {
   }
 });
 
-function sourcesText() {
+// The string literals of the sources that write the log (drivers, daemon, api, tools).
+function sourceLiterals() {
   const out = [];
   const walk = (dir) => {
     for (const e of fs.readdirSync(dir, { withFileTypes: true })) {
       const p = path.join(dir, e.name);
       if (e.isDirectory()) walk(p);
-      else if (/\.(cpp|hpp)$/.test(e.name)) out.push(fs.readFileSync(p, "utf8"));
+      else if (/\.(cpp|hpp)$/.test(e.name)) {
+        for (const m of fs.readFileSync(p, "utf8").matchAll(/"((?:[^"\\\n]|\\.)*)"/g))
+          out.push(m[1].replace(/\\(.)/g, "$1"));
+      }
     }
   };
   for (const d of ["drivers", "daemon", "api", "tools"]) walk(path.join(SOURCE, d));
-  return out.join("\n");
+  return out;
+}
+
+// Whether `text` is what the code can write: the literals it joins (the first piece may be a
+// literal's end, the last a literal's start, those between whole literals), or a piece of one.
+function written(text, literals) {
+  if (literals.some((l) => l.includes(text))) return true;
+  const reach = new Array(text.length + 1).fill(false);
+  reach[0] = true;
+  for (let i = 0; i < text.length; ++i) {
+    if (!reach[i]) continue;
+    for (const l of literals) {
+      if (!l) continue;
+      if (i === 0) {
+        for (let k = 1; k < l.length; ++k) if (text.startsWith(l.slice(k))) reach[l.length - k] = true;
+      }
+      if (text.startsWith(l, i)) reach[i + l.length] = true;
+      if (i > 0 && l.startsWith(text.slice(i))) reach[text.length] = true;
+    }
+    if (reach[text.length]) return true;
+  }
+  return reach[text.length];
 }
 
 test("every quoted log line is written by the code", () => {
-  const text = sourcesText();
+  const literals = sourceLiterals();
   const missing = [];
   let parts = 0;
   for (const b of allBlocks().filter((x) => x.kind === "log")) {
     for (const line of b.text.split("\n").filter((l) => l.trim())) {
-      // <...> stands for what varies (a camera id, a number, the camera's own words)
-      for (const part of line.split(/<[^>]*>/).map((s) => s.trim()).filter((s) => s.length >= 6)) {
+      // "LEVEL: " is the daemon's log (log.cpp); <...> stands for what varies (a camera id, a
+      // number, the camera's own words)
+      const body = line.replace(/^(error|warning|info|debug): /, "");
+      for (const part of body.split(/<[^>]*>/).map((x) => x.trim()).filter((x) => x.length >= 3)) {
         ++parts;
-        if (!text.includes(part)) missing.push(b.file + ":" + b.line + ": " + JSON.stringify(part));
+        if (!written(part, literals)) missing.push(b.file + ":" + b.line + ": " + JSON.stringify(part));
       }
     }
   }
@@ -163,6 +190,16 @@ test("every shell, Python and JavaScript example runs against ptzcovd and camsim
     const config = await api(site, "GET", "/config");
     assert.equal(config.body.loop.settle_timeout_s, 10);
     await until("the loop running", async () => (await api(site, "GET", "/state")).body.paused === false);
+    // The log lines the pages say ptzcovd writes against camsim's cameras ("seen") are in its log.
+    const logged = site.daemon.log.split("\n");
+    const unseen = [];
+    for (const b of allBlocks().filter((x) => x.kind === "log" && /\bseen\b/.test(x.args))) {
+      for (const line of b.text.split("\n").filter((l) => l.trim())) {
+        const re = new RegExp("^" + line.split(/<[^>]*>/).map((p) => p.replace(/[.*+?^${}()|[\]\\]/g, "\\$&")).join(".+?") + "$");
+        if (!logged.some((l) => re.test(l))) unseen.push(b.file + ":" + b.line + ": " + line);
+      }
+    }
+    assert.deepEqual(unseen, [], "log lines the page shows that ptzcovd did not write:\n" + site.daemon.log.slice(-3000));
   } finally {
     await stopSite(site);
   }

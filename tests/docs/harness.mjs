@@ -244,5 +244,6 @@ export const KINDS = {
   python: "examples.test.mjs: run by /usr/bin/python3 against camsim + ptzcovd",
   javascript: "examples.test.mjs: run by node against camsim + ptzcovd",
   output: "examples.test.mjs: what the block before it printed (compared by shape)",
-  text: "not executed: a diagram or a log line quoted from the code (checked where the test says)",
+  diagram: "not an example: a picture in text, not executed",
+  log: "examples.test.mjs: log lines quoted; each literal part must be in the sources",
 };
