@@ -8,6 +8,8 @@ if [ ! -x "$here/node_modules/.bin/prism" ] || [ ! -x "$here/node_modules/.bin/r
    || [ ! -d "$here/node_modules/ws" ]; then
   (cd "$here" && npm ci --no-audit --no-fund)
 fi
+# No telemetry or update checks from the tools: CI reaches the npm registry and nothing else.
+export REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_UPDATE_NOTICE=true
 if [ "$1" = lint ]; then
   # The recommended rules; warnings are printed, an error fails.
   exec "$here/node_modules/.bin/redocly" lint --extends=recommended --format=stylish \
