@@ -168,7 +168,9 @@ test("every shell, Python and JavaScript example runs against ptzcovd and camsim
         const file = path.join(HERE, ".example-" + process.pid + ".mjs");
         fs.writeFileSync(file, b.text);
         try {
-          r = await run(process.execPath, [file], { cwd: work, env, onFirstLine });
+          // global-websocket: Node 20's WebSocket is behind a flag (Node 22 has it on)
+          const flags = /global-websocket/.test(b.args) && /^v20\./.test(process.version) ? ["--experimental-websocket"] : [];
+          r = await run(process.execPath, [...flags, file], { cwd: work, env, onFirstLine });
         } finally {
           fs.rmSync(file, { force: true });
         }
