@@ -21,6 +21,7 @@ packages=(
   wrk
   curl
   chromium
+  lintian
 )
 if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
 missing=()

@@ -11,3 +11,4 @@ target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_cli_args ptzcov_scenari
                                      ptzcov_onvif ptzcov_vapix ptzcov_isapi ptzcov_camsim
                                      ptzcov_camera_model
                                      ptzcov_vision)
+install(TARGETS ptzcov RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
