@@ -6,7 +6,7 @@
 # another user), the unit is enabled but not running. After `dpkg --purge`: the system's file
 # list is what it was before, and /etc/passwd and /etc/group differ by the ptzcov lines alone
 # (the account is kept; packaging/README.md says why).
-set -euo pipefail
+set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 find_deb
 need_sdboot

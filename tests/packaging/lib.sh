@@ -68,8 +68,15 @@ cat > "$R/etc/systemd/system/ptzcov-test.target" << T
 Description=ptzcov packaging test
 DefaultDependencies=no
 T
-exec chroot "$R" env container=ptzcov-test /lib/systemd/systemd --system \
-  --unit=ptzcov-test.target --log-target=console
+# pivot_root, not chroot: the kernel refuses a new user namespace (PrivateUsers=) to a process
+# whose root is not its mount namespace's.
+cd "$R"
+mkdir -p .oldroot
+pivot_root . .oldroot
+umount -l /.oldroot
+rmdir /.oldroot
+exec env container=ptzcov-test /lib/systemd/systemd --system --unit=ptzcov-test.target \
+  --log-target=console
 BOOT
   chmod +x "$sd_dir/boot.sh"
   # Cgroups systemd makes in the host's (shared) hierarchy, removed again by sd_stop.
