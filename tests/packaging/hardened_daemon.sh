@@ -4,7 +4,8 @@
 # capability set, ...), in a throwaway systemd root (lib.sh), against camsim on the host's
 # loopback. It must come up (Type=notify), iterate, answer the API and the dashboard, persist a
 # PUT /density into /var/lib/ptzcov/accepted.json, take `systemctl reload`, stop cleanly, and
-# log no denial; then `dpkg --purge` takes /etc/ptzcov and /var/lib/ptzcov away. Whatever the
+# log no denial; a port below 1024 is refused, and served with packaging/README.md's drop-in;
+# then `dpkg --purge` takes /etc/ptzcov and /var/lib/ptzcov away. Whatever the
 # daemon needs and the sandbox forbids fails here.
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
@@ -152,6 +153,50 @@ grep -q "listening on http://127.0.0.1:$api_port/" "$sd_dir/journal.txt" || fail
 # Denials: a refused system call (SIGSYS, EPERM), a read-only or hidden path, a capability.
 denials=$(grep -iE "denied|not permitted|read-only file system|bad system call|SIGSYS|status=31|EACCES|EPERM|EROFS|capabilit" "$sd_dir/journal.txt" || true)
 [ -z "$denials" ] && pass "no denial in the journal" || fail "denials in the journal: $denials"
+
+# A port below 1024: refused under the unit as shipped, served with the drop-in that
+# packaging/README.md gives (taken from it, so that the text cannot drift).
+low=$(python3 - << 'PY'
+import random, socket
+for p in random.sample(range(600, 1000), 50):
+    s = socket.socket()
+    try:
+        s.bind(("127.0.0.1", p)); print(p); break
+    except OSError:
+        pass
+    finally:
+        s.close()
+PY
+)
+dropin=$(awk '/^### A port below 1024/ {on = 1} on && /^```ini/ {getline; while ($0 != "```") {print; getline}; exit}' \
+  "$PTZCOV_SOURCE_DIR/packaging/README.md")
+if [ -z "$low" ]; then
+  echo "NOTE: no free port in 600..999: the low-port part is left out"
+elif [ -z "$dropin" ]; then
+  fail "no drop-in under '### A port below 1024' in packaging/README.md"
+else
+  jq --arg listen "127.0.0.1:$low" '.api.listen = $listen' "$sd_dir/config.json" > "$sd_dir/config-low.json"
+  put_file "$sd_dir/config-low.json" /etc/ptzcov/ptzcovd.json
+  if in_root systemctl start ptzcovd 2> /dev/null; then
+    fail "port $low was served without the drop-in (CapabilityBoundingSet= is not in force)"
+  else
+    journal | grep -q "cannot listen on 127.0.0.1:$low: Permission denied" &&
+      pass "port $low without the drop-in: Permission denied" ||
+      fail "port $low without the drop-in: no 'Permission denied' in the journal"
+  fi
+  in_root systemctl stop ptzcovd
+  in_root systemctl reset-failed ptzcovd
+  in_root mkdir -p /etc/systemd/system/ptzcovd.service.d
+  echo "$dropin" > "$sd_dir/low-port.conf"
+  put_file "$sd_dir/low-port.conf" /etc/systemd/system/ptzcovd.service.d/low-port.conf
+  in_root systemctl daemon-reload
+  in_root systemctl start ptzcovd || fail "systemctl start ptzcovd with the README's drop-in"
+  check_eq "GET /api/v1/health on port $low with the README's drop-in" 200 \
+    "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$low/api/v1/health")"
+  in_root systemctl stop ptzcovd
+  in_root rm -r /etc/systemd/system/ptzcovd.service.d
+  in_root systemctl daemon-reload
+fi
 
 in_root dpkg --purge ptzcov > "$sd_dir/dpkg-purge.log" 2>&1 || {
   cat "$sd_dir/dpkg-purge.log"

@@ -112,7 +112,7 @@ BOOT
 }
 
 # in_root CMD...: runs CMD in the throwaway root (its mounts, its PID namespace, its systemd).
-in_root() { nsenter -t "$sd_pid" -m -p --root --wd=/ "$@"; }
+in_root() { nsenter -t "$sd_pid" -m -p --root --wd "$@"; }
 
 sd_stop() {
   [ -n "${sd_unshare:-}" ] || return 0
