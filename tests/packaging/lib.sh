@@ -123,9 +123,16 @@ sd_stop() {
   fi
   wait "$sd_unshare" 2> /dev/null || true
   sd_unshare=
-  find /sys/fs/cgroup -mindepth 1 -type d 2> /dev/null | sort > "$sd_dir/cgroups.after"
-  comm -13 "$sd_dir/cgroups.before" "$sd_dir/cgroups.after" | sort -r |
-    while read -r g; do rmdir "$g" 2> /dev/null || true; done
+  # The namespace's last processes may still be on their way out: a cgroup goes once empty.
+  local i left
+  for i in $(seq 1 50); do
+    find /sys/fs/cgroup -mindepth 1 -type d 2> /dev/null | sort > "$sd_dir/cgroups.after"
+    left=$(comm -13 "$sd_dir/cgroups.before" "$sd_dir/cgroups.after" | sort -r)
+    [ -n "$left" ] || break
+    for g in $left; do rmdir "$g" 2> /dev/null || true; done
+    sleep 0.1
+  done
+  [ -z "$left" ] || echo "NOTE: cgroups the throwaway systemd made are still there: $left"
   # Only the empty mount points are left on the host's side.
   rm -rf "$sd_dir"
 }
