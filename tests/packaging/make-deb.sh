@@ -11,6 +11,13 @@ out=$2
 for tool in cpack dpkg-deb dpkg-shlibdeps; do
   command -v "$tool" > /dev/null || skip "no $tool (dpkg-dev) to build the .deb"
 done
+prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
+if [ "$prefix" != /usr ]; then
+  echo "FAIL: $build is configured with CMAKE_INSTALL_PREFIX=$prefix: its ptzcovd looks for the"
+  echo "dashboard under $prefix/share, the package puts it in /usr/share (the default prefix is /usr"
+  echo "since the package exists: reconfigure with -DCMAKE_INSTALL_PREFIX=/usr)"
+  exit 1
+fi
 rm -rf "$out"
 mkdir -p "$out"
 if ! (cd "$build" && cpack -G DEB -B "$out" --config "$build/CPackConfig.cmake") > "$out/cpack.log" 2>&1; then
