@@ -142,6 +142,21 @@ check_eq "after the reload: same main PID, active" "$pid active" \
 check_eq "GET /api/v1/density after the reload: base" 0.75 \
   "$(curl -s "${auth[@]}" "$api/api/v1/density" | jq .base)"
 
+# Secrets at rest: the installed modes (0640 root:ptzcov, read through the service's group) draw
+# no warning; a world-readable config does, at the next reload (a ptzcovd that has the warning).
+journal | grep -q "secrets at rest" && fail "a secrets-at-rest warning for the installed files: $(journal | grep 'secrets at rest')" ||
+  pass "no secrets-at-rest warning for the installed 0640 root:ptzcov files"
+if grep -q "secrets at rest" <(in_root cat /usr/bin/ptzcovd | tr -c '[:print:]' '\n'); then
+  in_root chmod 0644 /etc/ptzcov/ptzcovd.json
+  in_root systemctl reload ptzcovd
+  for _ in $(seq 1 50); do journal | grep -q "ptzcovd.json is mode 0644" && break; sleep 0.1; done
+  journal | grep -q "/etc/ptzcov/ptzcovd.json is mode 0644, readable by every user" &&
+    pass "a 0644 config draws the warning at reload" || fail "no warning for a 0644 config"
+  in_root chmod 0640 /etc/ptzcov/ptzcovd.json
+else
+  echo "NOTE: this ptzcovd has no secrets-at-rest warning: the 0644 part is left out"
+fi
+
 in_root systemctl stop ptzcovd || fail "systemctl stop ptzcovd"
 check_eq "after stop: Result, NRestarts, ExecMainStatus" "success 0 0" \
   "$(in_root systemctl show -p Result -p NRestarts -p ExecMainStatus --value ptzcovd | tr '\n' ' ' | sed 's/ $//')"
