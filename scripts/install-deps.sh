@@ -22,6 +22,7 @@ packages=(
   wrk
   curl
   chromium
+  lintian
 )
 if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
 missing=()
