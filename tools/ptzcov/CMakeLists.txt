@@ -6,8 +6,9 @@ add_library(ptzcov_planner STATIC planner.cpp)
 target_include_directories(ptzcov_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ptzcov_planner PUBLIC ptzcov_coverage ptzcov_scenario PRIVATE ptzcov_flags)
 
-add_executable(ptzcov main.cpp guarded.cpp simulate.cpp plan.cpp probe.cpp camsim.cpp detect.cpp)
+add_executable(ptzcov main.cpp guarded.cpp simulate.cpp plan.cpp probe.cpp camsim.cpp detect.cpp
+                      token.cpp token_file.cpp)
 target_link_libraries(ptzcov PRIVATE ptzcov_flags ptzcov_cli_args ptzcov_scenario ptzcov_planner ptzcov_render
                                      ptzcov_onvif ptzcov_vapix ptzcov_isapi ptzcov_camsim
                                      ptzcov_camera_model
-                                     ptzcov_vision)
+                                     ptzcov_vision ptzcov_daemon ptzcov_soap)

@@ -11,5 +11,6 @@ int run_plan(Args args);    // tools/ptzcov/plan.cpp: choose camera mounts among
 int run_camsim(Args args);  // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
 int run_probe(Args args);   // tools/ptzcov/probe.cpp: query one ONVIF camera
 int run_detect(Args args);  // tools/ptzcov/detect.cpp: AprilTags in image files
+int run_token(Args args);   // tools/ptzcov/token.cpp: the daemon's token file
 
 }  // namespace ptzcov::cli

@@ -22,6 +22,7 @@ constexpr Command kCommands[] = {
     {"probe", ptzcov::cli::run_probe,
      "query one ONVIF camera: device, profiles, PTZ ranges, status"},
     {"detect", ptzcov::cli::run_detect, "detect AprilTags in images, with their poses"},
+    {"token", ptzcov::cli::run_token, "new, list and revoke ptzcovd's API tokens (hashes at rest)"},
 };
 
 void print_usage(std::FILE* out) {
