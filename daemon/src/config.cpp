@@ -407,6 +407,20 @@ DaemonConfig parse_config(const json& doc, std::int64_t max_cells) {
   if (top.has("api")) problems.check([&] { config.api = parse_api(top.object("api"), problems); });
   if (top.has("tags"))
     problems.check([&] { config.tags = parse_tags(top.object("tags").json(), "tags"); });
+  if (top.has("log")) {
+    problems.check([&] {
+      fields::Object log = top.object("log");
+      if (log.has("level")) {
+        const std::string level = log.string("level");
+        config.log_level = log_level_from_string(level);
+        if (!config.log_level) {
+          throw ScenarioError(log.path_of("level"),
+                              "expected error, warning, info or debug, not \"" + level + "\"");
+        }
+      }
+      log.finish();
+    });
+  }
   problems.check([&] { top.finish(); });
   if (!problems.empty()) throw ConfigError(std::move(problems.list()));
   return config;

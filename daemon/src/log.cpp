@@ -29,6 +29,8 @@ const char* name(LogLevel level) {
       return "error";
     case LogLevel::kWarning:
       return "warning";
+    case LogLevel::kNotice:
+      return "notice";
     case LogLevel::kInfo:
       return "info";
     case LogLevel::kDebug:
@@ -49,6 +51,14 @@ LogSink& sink() {
 
 }  // namespace
 
+std::optional<LogLevel> log_level_from_string(std::string_view level) noexcept {
+  if (level == "error") return LogLevel::kError;
+  if (level == "warning") return LogLevel::kWarning;
+  if (level == "info") return LogLevel::kInfo;
+  if (level == "debug") return LogLevel::kDebug;
+  return std::nullopt;
+}
+
 void set_log_threshold(LogLevel level) noexcept {
   threshold.store(static_cast<int>(level));
 }
@@ -59,7 +69,7 @@ void set_log_sink(LogSink s) {
 }
 
 void log(LogLevel level, std::string_view raw) {
-  if (static_cast<int>(level) > threshold.load()) return;
+  if (level != LogLevel::kNotice && static_cast<int>(level) > threshold.load()) return;
   // One line per message whatever it quotes: a newline in a camera's text must not start a line
   // of its own (under journald, "\n<0>..." would be an emergency).
   const std::string message = drivers::printable(raw, kMaxLogBytes);

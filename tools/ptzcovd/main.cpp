@@ -25,6 +25,7 @@
 #include "ptzcov/daemon/service.hpp"
 #include "ptzcov/daemon/state_store.hpp"
 #include "ptzcov/fields/reader.hpp"
+#include "secrets.hpp"
 #include "systemd.hpp"
 
 namespace {
@@ -32,6 +33,7 @@ namespace {
 using namespace ptzcov;
 using daemon::log_error;
 using daemon::log_info;
+using daemon::log_notice;
 using daemon::log_warning;
 
 // Signal handlers only set these; the main thread acts on them. A process-directed signal runs
@@ -143,7 +145,21 @@ daemon::TokenStore read_token_file(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(e.what());
   }
+  if (const std::size_t plain = tokens.plain_count()) {
+    log_warning(path + ": " + std::to_string(plain) +
+                " plain tokens (\"ROLE TOKEN\" lines): the tokens themselves are at rest in the "
+                "file; make new ones with `ptzcov token new` (hashes only) and remove these lines");
+  }
   return tokens;
+}
+
+// PTZCOV_LOG_LEVEL's, else info: the level when neither --log-level nor log.level is given.
+daemon::LogLevel base_log_level = daemon::LogLevel::kInfo;
+
+// The threshold: --log-level, else the config's log.level, else base_log_level (also when a
+// reloaded file no longer has log.level).
+void apply_log_level(const daemon_cli::DaemonOptions& o, const daemon::DaemonConfig& config) {
+  daemon::set_log_threshold(o.log_level.value_or(config.log_level.value_or(base_log_level)));
 }
 
 // SIGHUP: the file's set replaces the running one, so that a token taken out of it is refused;
@@ -162,8 +178,9 @@ void reload_tokens(daemon::Service& service, const std::string& path) {
 
 int run(const daemon_cli::DaemonOptions& o) {
   nlohmann::json doc = load_config_or_exit(o.config_path);
+  const daemon::DaemonConfig config = daemon::parse_config(doc);
+  apply_log_level(o, config);
   if (o.check_only) {
-    const auto config = daemon::parse_config(doc);
     std::cout << o.config_path << ": OK (" << config.cameras.size() << " cameras, "
               << config.grid.cell_count() << " cells)\n";
     return 0;
@@ -172,6 +189,8 @@ int run(const daemon_cli::DaemonOptions& o) {
   so.config_path = o.config_path;
   so.state_dir = o.state_dir;
   so.require_restore = o.require_state;
+  std::string tls_key = config.api.tls_key;
+  daemon_cli::warn_about_secrets(o.config_path, o.token_file, tls_key);
   if (!o.token_file.empty()) {
     try {
       so.tokens = read_token_file(o.token_file);
@@ -214,7 +233,8 @@ int run(const daemon_cli::DaemonOptions& o) {
                                : server_options.host;
   const std::string url = std::string(tls ? "https" : "http") + "://" + host + ":" +
                           std::to_string(server.port()) + "/";
-  log_info("listening on " + url + " (API " + url + "api/v1/, dashboard " + url + ")");
+  // A notice: printed at every log level, as operators and scripts wait for it.
+  log_notice("listening on " + url + " (API " + url + "api/v1/, dashboard " + url + ")");
   daemon_cli::notify_ready("listening on " + url);
 
   const auto watchdog = daemon_cli::watchdog_period();
@@ -229,6 +249,10 @@ int run(const daemon_cli::DaemonOptions& o) {
       daemon_cli::notify_reloading();
       try {
         service->reload();
+        // The reload accepted the file: its log level (unless --log-level) and TLS key path.
+        const daemon::DaemonConfig reloaded = daemon::load_config_file(o.config_path);
+        apply_log_level(o, reloaded);
+        tls_key = reloaded.api.tls_key;
       } catch (const daemon::ConfigError& e) {
         for (const auto& p : e.problems())
           log_error("reload: " + o.config_path + ": " + p.field + ": " + p.reason);
@@ -237,6 +261,7 @@ int run(const daemon_cli::DaemonOptions& o) {
         log_error(std::string("reload failed: ") + e.what());
       }
       reload_tokens(*service, o.token_file);
+      daemon_cli::warn_about_secrets(o.config_path, o.token_file, tls_key);
       daemon_cli::notify_ready(status_line(service->metrics()));
     }
     // The watchdog is fed only while the loop proves progress: a hung loop (a driver call that
@@ -284,11 +309,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (const char* level = std::getenv("PTZCOV_LOG_LEVEL")) {
-    const std::string l = level;
-    daemon::set_log_threshold(l == "debug"     ? daemon::LogLevel::kDebug
-                              : l == "warning" ? daemon::LogLevel::kWarning
-                              : l == "error"   ? daemon::LogLevel::kError
-                                               : daemon::LogLevel::kInfo);
+    base_log_level = daemon::log_level_from_string(level).value_or(daemon::LogLevel::kInfo);
+    daemon::set_log_threshold(base_log_level);
   }
   try {
     return run(options);

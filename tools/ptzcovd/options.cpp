@@ -9,7 +9,7 @@ namespace ptzcov::daemon_cli {
 
 const char* const kUsage =
     "usage: ptzcovd --config FILE [--state-dir DIR] [--listen HOST:PORT] [--token-file FILE]\n"
-    "               [--web-root DIR] [--require-state]\n"
+    "               [--web-root DIR] [--require-state] [--log-level LEVEL]\n"
     "       ptzcovd --check-config FILE\n"
     "\n"
     "Runs the PTZ coverage service in the foreground (systemd supervises it).\n"
@@ -17,12 +17,18 @@ const char* const kUsage =
     "  --state-dir DIR     where accepted API changes persist (default: $STATE_DIRECTORY,\n"
     "                      else /var/lib/ptzcov)\n"
     "  --listen HOST:PORT  the API's address, overriding the config (port 0: any free port)\n"
-    "  --token-file FILE   the API's tokens, lines \"ROLE TOKEN\" (viewer, operator, admin):\n"
-    "                      exactly these authenticate (nothing else is kept); SIGHUP re-reads it\n"
+    "  --token-file FILE   the API's tokens, lines \"ROLE sha256:HASH [ID]\" as `ptzcov token "
+    "new`\n"
+    "                      writes them (ROLE: viewer, operator, admin), or the old \"ROLE TOKEN\"\n"
+    "                      (warned about: the token at rest); exactly these authenticate;\n"
+    "                      SIGHUP re-reads it\n"
     "  --web-root DIR      the dashboard's files, overriding the config\n"
     "  --require-state     refuse to start (exit 1, nothing changed) when saved state exists but\n"
     "                      cannot be restored; without it such files are kept aside as\n"
     "                      FILE.unusable-TIME and the config file's part runs\n"
+    "  --log-level LEVEL   error, warning, info or debug (default: the config's log.level, else\n"
+    "                      $PTZCOV_LOG_LEVEL, else info); the \"listening on\" line is always\n"
+    "                      printed\n"
     "  --check-config FILE validate and exit: 0, or 2 with every problem listed by field\n"
     "Signals: SIGHUP reloads the config file and the token file; SIGTERM and SIGINT stop\n"
     "cleanly.\n";
@@ -57,15 +63,23 @@ std::pair<std::string, int> parse_listen(const std::string& text) {
 }  // namespace
 
 DaemonOptions parse_options(cli::Args args) {
-  const cli::ArgReader r(
-      args, {"--config", "--state-dir", "--listen", "--token-file", "--web-root", "--check-config"},
-      {"--help", "--version", "--require-state"});
+  const cli::ArgReader r(args,
+                         {"--config", "--state-dir", "--listen", "--token-file", "--web-root",
+                          "--check-config", "--log-level"},
+                         {"--help", "--version", "--require-state"});
   DaemonOptions o;
   o.help = r.has("--help");
   o.version = r.has("--version");
   if (o.help || o.version) return o;
   if (!r.positional().empty()) {
     throw cli::UsageError("unexpected argument \"" + r.positional().front() + "\"");
+  }
+  if (const auto l = r.value("--log-level")) {
+    o.log_level = daemon::log_level_from_string(*l);
+    if (!o.log_level) {
+      throw cli::UsageError("--log-level: expected error, warning, info or debug, not \"" + *l +
+                            "\"");
+    }
   }
   if (const auto c = r.value("--check-config")) {
     o.check_only = true;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ptzcov/cli/args.hpp"
+#include "ptzcov/daemon/log.hpp"
 
 namespace ptzcov::daemon_cli {
 
@@ -16,7 +17,8 @@ struct DaemonOptions {
   std::string token_file;
   std::string web_root;        // overrides the config's api.web_root
   bool require_state = false;  // refuse to start on saved state that cannot be restored
-  bool check_only = false;     // --check-config FILE
+  std::optional<daemon::LogLevel> log_level;  // --log-level; wins over the config's log.level
+  bool check_only = false;                    // --check-config FILE
   bool help = false;
   bool version = false;
 };

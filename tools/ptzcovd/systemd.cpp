@@ -1,14 +1,22 @@
 #include "systemd.hpp"
 
 #include <systemd/sd-daemon.h>
+#include <time.h>
 
 namespace ptzcov::daemon_cli {
 
 void notify_ready(const std::string& status) {
   sd_notify(0, ("READY=1\nSTATUS=" + status).c_str());
 }
+// MONOTONIC_USEC: systemd's Type=notify-reload matches the reload to the signal by it.
 void notify_reloading() {
-  sd_notify(0, "RELOADING=1\nSTATUS=reloading the configuration");
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  const auto usec = static_cast<unsigned long long>(now.tv_sec) * 1000000ULL +
+                    static_cast<unsigned long long>(now.tv_nsec) / 1000ULL;
+  sd_notify(0, ("RELOADING=1\nMONOTONIC_USEC=" + std::to_string(usec) +
+                "\nSTATUS=reloading the configuration")
+                   .c_str());
 }
 void notify_stopping() {
   sd_notify(0, "STOPPING=1\nSTATUS=stopping");

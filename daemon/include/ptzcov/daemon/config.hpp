@@ -15,6 +15,7 @@
 #include "ptzcov/coverage/diagram.hpp"
 #include "ptzcov/coverage/grid.hpp"
 #include "ptzcov/coverage/obstacle.hpp"
+#include "ptzcov/daemon/log.hpp"
 #include "ptzcov/daemon/tags_config.hpp"
 #include "ptzcov/drivers/calibration.hpp"
 #include "ptzcov/drivers/calibration_spec.hpp"
@@ -109,6 +110,9 @@ struct DaemonConfig {
   ApiConfig api;
   TagsConfig tags;  // disabled without a "tags" section: the density is the operators' alone
   std::vector<coverage::Obstacle> obstacles;  // environment.obstacles
+  // "log": {"level": "error" | "warning" | "info" | "debug"}; nothing: not given (ptzcovd's
+  // --log-level wins over it; the default is info).
+  std::optional<LogLevel> log_level;
   // More boxes would make every line-of-sight test, and a PUT /obstacles body, costlier than
   // a site needs: 256 covers the shelves and pillars of a large warehouse.
   static constexpr std::size_t kMaxObstacles = 256;

@@ -2,13 +2,21 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string_view>
 
 namespace ptzcov::daemon {
 
-enum class LogLevel { kError = 3, kWarning = 4, kInfo = 6, kDebug = 7 };
+// kNotice (syslog's 5) is for the few lines operators and scripts wait for ("listening on ...",
+// "stopped"): they are printed at every threshold, so that --log-level error still tells when
+// the service is up.
+enum class LogLevel { kError = 3, kWarning = 4, kNotice = 5, kInfo = 6, kDebug = 7 };
 
-// Lines below the threshold are dropped (default kInfo; PTZCOV_LOG_LEVEL=debug|info|warning|error).
+// "error", "warning", "info" or "debug" (what --log-level and the config's log.level take).
+std::optional<LogLevel> log_level_from_string(std::string_view name) noexcept;
+
+// Lines below the threshold are dropped (default kInfo; ptzcovd sets it from --log-level, the
+// config's log.level or PTZCOV_LOG_LEVEL=debug|info|warning|error); notice lines never are.
 void set_log_threshold(LogLevel level) noexcept;
 void log(LogLevel level, std::string_view message);
 
@@ -22,6 +30,9 @@ inline void log_error(std::string_view m) {
 }
 inline void log_warning(std::string_view m) {
   log(LogLevel::kWarning, m);
+}
+inline void log_notice(std::string_view m) {
+  log(LogLevel::kNotice, m);
 }
 inline void log_info(std::string_view m) {
   log(LogLevel::kInfo, m);
