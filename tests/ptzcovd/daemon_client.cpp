@@ -46,14 +46,21 @@ std::map<std::string, std::string> state_files(const fs::path& state_dir) {
   return files;
 }
 
-DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name) {
+DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name,
+                             const std::vector<std::string>& extra_args) {
   static int counter = 0;
   const fs::path log = dir / (log_name + "-" + std::to_string(counter++) + ".log");
-  process_ = std::make_unique<ChildProcess>(
-      std::vector<std::string>{PTZCOVD_BIN, "--config", (dir / "config.json").string(),
-                               "--state-dir", (dir / "state").string(), "--listen", "127.0.0.1:0",
-                               "--token-file", (dir / "tokens.txt").string()},
-      log);
+  std::vector<std::string> argv{PTZCOVD_BIN,
+                                "--config",
+                                (dir / "config.json").string(),
+                                "--state-dir",
+                                (dir / "state").string(),
+                                "--listen",
+                                "127.0.0.1:0",
+                                "--token-file",
+                                (dir / "tokens.txt").string()};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  process_ = std::make_unique<ChildProcess>(std::move(argv), log);
   if (!process_->wait_for_output("listening on http://127.0.0.1:", std::chrono::seconds(20)))
     return;
   std::smatch m;

@@ -45,8 +45,9 @@ std::map<std::string, std::string> state_files(const std::filesystem::path& stat
 class DaemonProcess {
  public:
   // ptzcovd --config dir/config.json --state-dir dir/state --listen 127.0.0.1:0
-  //         --token-file dir/tokens.txt; waits for its "listening on" line.
-  explicit DaemonProcess(const std::filesystem::path& dir, const std::string& log_name = "ptzcovd");
+  //         --token-file dir/tokens.txt [extra_args...]; waits for its "listening on" line.
+  explicit DaemonProcess(const std::filesystem::path& dir, const std::string& log_name = "ptzcovd",
+                         const std::vector<std::string>& extra_args = {});
   bool ready() const noexcept { return port_ > 0; }
   int port() const noexcept { return port_; }
   ChildProcess& process() { return *process_; }

@@ -3,13 +3,17 @@
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <regex>
 #include <set>
 #include <thread>
 
@@ -31,9 +35,13 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 // A NOTIFY_SOCKET as systemd offers it: a unix datagram socket; collects what the daemon sends.
+// `on_message`, when given, runs on the reader thread as each message comes, before the next is
+// read: what a test checks at the very moment of a notification.
 class NotifySocket {
  public:
-  explicit NotifySocket(const fs::path& path) : path_(path) {
+  explicit NotifySocket(const fs::path& path,
+                        std::function<void(const std::string&)> on_message = {})
+      : path_(path), on_message_(std::move(on_message)) {
     fs::remove(path_);
     fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     sockaddr_un addr{};
@@ -47,8 +55,10 @@ class NotifySocket {
       while (!done_) {
         const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
         if (n <= 0) continue;
+        const std::string message(buffer, static_cast<std::size_t>(n));
+        if (on_message_) on_message_(message);
         std::lock_guard lock(m_);
-        messages_.emplace_back(buffer, static_cast<std::size_t>(n));
+        messages_.push_back(message);
       }
     });
   }
@@ -73,6 +83,7 @@ class NotifySocket {
 
  private:
   fs::path path_;
+  std::function<void(const std::string&)> on_message_;
   int fd_ = -1;
   std::atomic<bool> done_{false};
   std::mutex m_;
@@ -111,6 +122,105 @@ TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
     return m.find("READY=1") != std::string::npos;
   });
   EXPECT_EQ(ready, messages.begin()) << "something was sent before READY=1";
+}
+
+std::size_t count_containing(const std::vector<std::string>& messages, const std::string& needle) {
+  return static_cast<std::size_t>(
+      std::count_if(messages.begin(), messages.end(),
+                    [&](const std::string& m) { return m.find(needle) != std::string::npos; }));
+}
+
+std::uint64_t monotonic_usec() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::uint64_t>(now.tv_sec) * 1000000u +
+         static_cast<std::uint64_t>(now.tv_nsec) / 1000u;
+}
+
+// READY=1 comes only once the API answers: at the moment it arrives (on the listener's thread,
+// before the daemon's next message is read) a request to the port its STATUS names gets 200.
+// WATCHDOG=1 comes at half of WATCHDOG_USEC: 400 ms gives one each 200 ms, about 10 in 2 s.
+TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("notify-ready");
+  test::write_daemon_files(sim, dir);
+  std::atomic<int> health_at_ready{-1};
+  NotifySocket notify(dir / "notify.sock", [&](const std::string& m) {
+    std::smatch port;
+    if (health_at_ready.load() != -1 || m.find("READY=1") == std::string::npos) return;
+    if (!std::regex_search(m, port, std::regex("listening on http://127\\.0\\.0\\.1:([0-9]+)/"))) {
+      health_at_ready = 0;
+      return;
+    }
+    health_at_ready = test::http(std::stoi(port[1]), "GET", "/api/v1/health", {}, "").status;
+  });
+  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  test::DaemonProcess daemon(dir);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  for (int i = 0; i < 100 && health_at_ready == -1; ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(health_at_ready.load(), 200) << "READY=1 before the API answered";
+  ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t before = count_containing(notify.messages(), "WATCHDOG=1");
+  std::this_thread::sleep_for(2s);
+  const std::size_t after = count_containing(notify.messages(), "WATCHDOG=1");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("WATCHDOG=1: %zu in %.2f s\n", after - before, seconds);
+  EXPECT_GE(after - before, 6u) << "in " << seconds << " s";
+  EXPECT_LE(after - before, 14u) << "in " << seconds << " s";
+  EXPECT_EQ(count_containing(notify.messages(), "READY=1"), 1u);
+}
+
+// SIGHUP: RELOADING=1 with MONOTONIC_USEC (the clock at the reload's start, as systemd's
+// Type=notify-reload wants it), then READY=1 again once the files are read.
+TEST(PtzcovdLifecycle, SighupNotifiesReloadingThenReady) {
+  test::CamsimProcess sim(PTZCOV_BIN, kScene);
+  ASSERT_TRUE(sim.ready());
+  const fs::path dir = fresh_dir("notify-reload");
+  test::write_daemon_files(sim, dir);
+  NotifySocket notify(dir / "notify.sock");
+  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
+  test::DaemonProcess daemon(dir);
+  ::unsetenv("NOTIFY_SOCKET");
+  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
+  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  EXPECT_EQ(count_containing(notify.messages(), "RELOADING=1"), 0u);
+  for (int round = 1; round <= 2; ++round) {
+    const std::uint64_t sent = monotonic_usec();
+    daemon.process().signal(SIGHUP);
+    ASSERT_TRUE(daemon.process().wait_for_output("reload: 3 API tokens from", 10s))
+        << daemon.process().output();
+    std::vector<std::string> messages;
+    for (int i = 0; i < 100; ++i) {
+      messages = notify.messages();
+      if (count_containing(messages, "READY=1") == static_cast<std::size_t>(round) + 1) break;
+      std::this_thread::sleep_for(20ms);
+    }
+    const std::uint64_t seen = monotonic_usec();
+    ASSERT_EQ(count_containing(messages, "RELOADING=1"), static_cast<std::size_t>(round));
+    ASSERT_EQ(count_containing(messages, "READY=1"), static_cast<std::size_t>(round) + 1);
+    // The last RELOADING=1 comes before the last READY=1.
+    const auto reloading = std::find_if(messages.rbegin(), messages.rend(), [](const auto& m) {
+      return m.find("RELOADING=1") != std::string::npos;
+    });
+    const auto ready = std::find_if(messages.rbegin(), messages.rend(), [](const auto& m) {
+      return m.find("READY=1") != std::string::npos;
+    });
+    EXPECT_LT(ready - messages.rbegin(), reloading - messages.rbegin());
+    std::smatch usec;
+    ASSERT_TRUE(std::regex_search(*reloading, usec, std::regex("MONOTONIC_USEC=([0-9]+)")))
+        << *reloading;
+    const std::uint64_t at = std::stoull(usec[1]);
+    EXPECT_GE(at, sent);
+    EXPECT_LE(at, seen);
+  }
+  EXPECT_TRUE(daemon.process().running());
 }
 
 // A driver call that ignores its deadline (the fake's "hang" on cam3's moves) hangs the loop: the
