@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <regex>
 #include <set>
@@ -91,6 +92,18 @@ class NotifySocket {
   std::thread reader_;
 };
 
+// ptzcovd started as systemd starts a Type=notify service: NOTIFY_SOCKET (dir/notify.sock) and,
+// when given, WATCHDOG_USEC in its environment (and only in its own).
+std::unique_ptr<test::DaemonProcess> start_notifying(const fs::path& dir,
+                                                     const char* watchdog_usec = nullptr) {
+  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
+  if (watchdog_usec) ::setenv("WATCHDOG_USEC", watchdog_usec, 1);
+  auto daemon = std::make_unique<test::DaemonProcess>(dir);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  return daemon;
+}
+
 // READY=1 only once the API answers, WATCHDOG=1 at half the interval, STOPPING=1 and exit 0 on
 // SIGTERM within a few seconds.
 TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
@@ -99,11 +112,8 @@ TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
   const fs::path dir = fresh_dir("notify");
   test::write_daemon_files(sim, dir);
   NotifySocket notify(dir / "notify.sock");
-  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
-  ::setenv("WATCHDOG_USEC", "400000", 1);
-  test::DaemonProcess daemon(dir);
-  ::unsetenv("NOTIFY_SOCKET");
-  ::unsetenv("WATCHDOG_USEC");
+  const auto started = start_notifying(dir, "400000");
+  test::DaemonProcess& daemon = *started;
   ASSERT_TRUE(daemon.ready()) << daemon.process().output();
   ASSERT_TRUE(notify.wait_for("READY=1", 5s));
   EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/health", {}, "").status, 200);
@@ -155,11 +165,8 @@ TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
     }
     health_at_ready = test::http(std::stoi(port[1]), "GET", "/api/v1/health", {}, "").status;
   });
-  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
-  ::setenv("WATCHDOG_USEC", "400000", 1);
-  test::DaemonProcess daemon(dir);
-  ::unsetenv("NOTIFY_SOCKET");
-  ::unsetenv("WATCHDOG_USEC");
+  const auto started = start_notifying(dir, "400000");
+  test::DaemonProcess& daemon = *started;
   ASSERT_TRUE(daemon.ready()) << daemon.process().output();
   ASSERT_TRUE(notify.wait_for("READY=1", 5s));
   for (int i = 0; i < 100 && health_at_ready == -1; ++i) std::this_thread::sleep_for(20ms);
@@ -185,9 +192,8 @@ TEST(PtzcovdLifecycle, SighupNotifiesReloadingThenReady) {
   const fs::path dir = fresh_dir("notify-reload");
   test::write_daemon_files(sim, dir);
   NotifySocket notify(dir / "notify.sock");
-  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
-  test::DaemonProcess daemon(dir);
-  ::unsetenv("NOTIFY_SOCKET");
+  const auto started = start_notifying(dir);
+  test::DaemonProcess& daemon = *started;
   ASSERT_TRUE(daemon.ready()) << daemon.process().output();
   ASSERT_TRUE(notify.wait_for("READY=1", 5s));
   EXPECT_EQ(count_containing(notify.messages(), "RELOADING=1"), 0u);
@@ -240,11 +246,8 @@ TEST(PtzcovdLifecycle, AHungLoopStopsFeedingTheWatchdog) {
   doc["cameras"][2]["fake"] = {{"hang", "move"}};
   std::ofstream(config) << doc.dump();
   NotifySocket notify(dir / "notify.sock");
-  ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
-  ::setenv("WATCHDOG_USEC", "400000", 1);
-  test::DaemonProcess daemon(dir);
-  ::unsetenv("NOTIFY_SOCKET");
-  ::unsetenv("WATCHDOG_USEC");
+  const auto started = start_notifying(dir, "400000");
+  test::DaemonProcess& daemon = *started;
   ASSERT_TRUE(daemon.ready()) << daemon.process().output();
   ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s)) << "never fed while the loop turned";
   ASSERT_TRUE(daemon.process().wait_for_output("the watchdog is no longer fed", 15s))
