@@ -61,8 +61,9 @@ DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name,
                                 (dir / "tokens.txt").string()};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   process_ = std::make_unique<ChildProcess>(std::move(argv), log);
-  if (!process_->wait_for_output("listening on http://127.0.0.1:", std::chrono::seconds(20)))
-    return;
+  // The end of ptzcovd's own line ("listening on URL (API URLapi/v1/, dashboard URL)"), not its
+  // start: at debug the API's "api: listening on 127.0.0.1:PORT" comes first.
+  if (!process_->wait_for_output(", dashboard http://127.0.0.1:", std::chrono::seconds(20))) return;
   std::smatch m;
   const std::string out = process_->output();
   if (std::regex_search(out, m, std::regex("listening on http://127\\.0\\.0\\.1:([0-9]+)/"))) {
