@@ -11,6 +11,7 @@ packages=(
   libsystemd-dev
   libxml2-dev
   libssl-dev
+  openssl
   libpng-dev
   libjpeg62-turbo-dev
   libgtest-dev libgmock-dev googletest
