@@ -4,6 +4,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 #include <fstream>
 #include <functional>
 #include <regex>
@@ -92,6 +97,32 @@ TEST(PtzcovdOps, WorldReadableSecretsDrawAWarningNamingEachFileAtStartAndOnReloa
   ASSERT_TRUE(closed.process().wait_for_output(
       "the token file " + tokens.string() + " is mode 0660, writable by its group", 10s))
       << closed.process().output();
+  // 0640 with another group than the daemon's: that group reads the secrets. Root can give the
+  // file any group; another user one of its supplementary groups, if it has one.
+  gid_t other = 65534;  // nogroup
+  if (::geteuid() != 0) {
+    std::vector<gid_t> groups(static_cast<std::size_t>(std::max(::getgroups(0, nullptr), 0)));
+    groups.resize(static_cast<std::size_t>(
+        std::max(::getgroups(static_cast<int>(groups.size()), groups.data()), 0)));
+    const auto found =
+        std::find_if(groups.begin(), groups.end(), [](gid_t g) { return g != ::getegid(); });
+    if (found == groups.end()) {
+      std::printf("(no second group to chgrp the token file to: that case is not run)\n");
+      return;
+    }
+    other = *found;
+  }
+  set_mode(tokens, k0640);
+  ASSERT_EQ(::chown(tokens.c_str(), static_cast<uid_t>(-1), other), 0) << std::strerror(errno);
+  closed.process().signal(SIGHUP);
+  const std::regex foreign("the token file " + tokens.string() +
+                           " is mode 0640, readable by the group [^ ]+, not the daemon's: "
+                           "secrets at rest; fix: chmod 0600 ");
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (!std::regex_search(closed.process().output(), foreign) &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(50ms);
+  EXPECT_TRUE(std::regex_search(closed.process().output(), foreign)) << closed.process().output();
 }
 
 // The TLS key is checked too (the daemon then serves HTTPS: its line says so).
