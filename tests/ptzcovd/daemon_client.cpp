@@ -46,16 +46,24 @@ std::map<std::string, std::string> state_files(const fs::path& state_dir) {
   return files;
 }
 
-DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name) {
+DaemonProcess::DaemonProcess(const fs::path& dir, const std::string& log_name,
+                             const std::vector<std::string>& extra_args) {
   static int counter = 0;
   const fs::path log = dir / (log_name + "-" + std::to_string(counter++) + ".log");
-  process_ = std::make_unique<ChildProcess>(
-      std::vector<std::string>{PTZCOVD_BIN, "--config", (dir / "config.json").string(),
-                               "--state-dir", (dir / "state").string(), "--listen", "127.0.0.1:0",
-                               "--token-file", (dir / "tokens.txt").string()},
-      log);
-  if (!process_->wait_for_output("listening on http://127.0.0.1:", std::chrono::seconds(20)))
-    return;
+  std::vector<std::string> argv{PTZCOVD_BIN,
+                                "--config",
+                                (dir / "config.json").string(),
+                                "--state-dir",
+                                (dir / "state").string(),
+                                "--listen",
+                                "127.0.0.1:0",
+                                "--token-file",
+                                (dir / "tokens.txt").string()};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  process_ = std::make_unique<ChildProcess>(std::move(argv), log);
+  // The end of ptzcovd's own line ("listening on URL (API URLapi/v1/, dashboard URL)"), not its
+  // start: at debug the API's "api: listening on 127.0.0.1:PORT" comes first.
+  if (!process_->wait_for_output(", dashboard http://127.0.0.1:", std::chrono::seconds(20))) return;
   std::smatch m;
   const std::string out = process_->output();
   if (std::regex_search(out, m, std::regex("listening on http://127\\.0\\.0\\.1:([0-9]+)/"))) {
