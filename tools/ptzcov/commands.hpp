@@ -7,9 +7,10 @@
 namespace ptzcov::cli {
 
 int run_simulate(Args args);
-int run_plan(Args args);    // tools/ptzcov/plan.cpp: choose camera mounts among candidates
-int run_camsim(Args args);  // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
-int run_probe(Args args);   // tools/ptzcov/probe.cpp: query one ONVIF camera
-int run_detect(Args args);  // tools/ptzcov/detect.cpp: AprilTags in image files
+int run_plan(Args args);       // tools/ptzcov/plan.cpp: choose camera mounts among candidates
+int run_camsim(Args args);     // tools/ptzcov/camsim.cpp: serve simulated ONVIF cameras
+int run_probe(Args args);      // tools/ptzcov/probe.cpp: query one ONVIF camera
+int run_detect(Args args);     // tools/ptzcov/detect.cpp: AprilTags in image files
+int run_calibrate(Args args);  // tools/ptzcov/calibrate.cpp: measure a camera's calibration
 
 }  // namespace ptzcov::cli

@@ -22,6 +22,8 @@ constexpr Command kCommands[] = {
     {"probe", ptzcov::cli::run_probe,
      "query one ONVIF camera: device, profiles, PTZ ranges, status"},
     {"detect", ptzcov::cli::run_detect, "detect AprilTags in images, with their poses"},
+    {"calibrate", ptzcov::cli::run_calibrate,
+     "measure a camera's angle of view and pan/tilt maps; write its calibration block"},
 };
 
 void print_usage(std::FILE* out) {
