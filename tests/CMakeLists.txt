@@ -69,4 +69,5 @@ if(PTZCOV_BUILD_API)
   add_subdirectory(api)
   add_subdirectory(ptzcovd)
   add_subdirectory(web)
+  add_subdirectory(calibrate)  # ptzcov calibrate against camsim, its block checked by ptzcovd
 endif()

@@ -517,10 +517,18 @@ Result measure_with_tags(const Options& o) {
   for (double e : fit.residual_px) worst = std::max(worst, e);
   s.push_back("pan/tilt residuals: rms " + fmt(fit.rms_px, 2) + " px, max " + fmt(worst, 2) +
               " px over " + std::to_string(fit.residual_px.size()) + " sightings");
-  for (const auto& zs : m.zoom) {
-    s.push_back("zoom " + fmt(zs.zoom, 4) + ": measured alpha " + fmt(zs.alpha / kDeg, 4) + " deg" +
-                (law ? ", lens law " + fmt(law->alpha(zs.zoom) / kDeg, 4) + " deg (" +
-                           fmt((zs.alpha - law->alpha(zs.zoom)) / kDeg, 4) + ")"
+  // Per zoom: the sightings' mean, their spread, and the lens law's value there.
+  std::map<double, std::vector<double>> by_zoom;
+  for (const auto& zs : m.zoom) by_zoom[zs.zoom].push_back(zs.alpha);
+  for (const auto& [z, alphas] : by_zoom) {
+    double sum = 0.0, lo = alphas.front(), hi = alphas.front();
+    for (double a : alphas) sum += a, lo = std::min(lo, a), hi = std::max(hi, a);
+    const double mean = sum / static_cast<double>(alphas.size());
+    s.push_back("zoom " + fmt(z, 4) + ": alpha " + fmt(mean / kDeg, 4) + " deg from " +
+                std::to_string(alphas.size()) + " sighting(s), spread " + fmt((hi - lo) / kDeg, 4) +
+                " deg" +
+                (law ? "; lens law " + fmt(law->alpha(z) / kDeg, 4) + " deg (residual " +
+                           fmt((mean - law->alpha(z)) / kDeg, 4) + ")"
                      : ""));
   }
   // Against what the configuration says now: where would it have pointed?
