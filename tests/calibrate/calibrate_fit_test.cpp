@@ -147,11 +147,18 @@ TEST(CalibratePanTilt, TheFitRecoversSignScaleAndOffset) {
 
 TEST(CalibrateBlock, APanNearAFullTurnWrapsAndTiltEndsStayWithinTheirRange) {
   std::vector<std::string> notes;
-  const json pan = axis_block({-179.9 * kDeg, 30.0 * kDeg}, -1, 1, true, notes);
-  EXPECT_EQ(pan["angle_deg"], json::array({210.0, -150.0}));
-  const json tilt = axis_block({45.2 * kDeg, -45.0 * kDeg}, -1, 1, false, notes);
+  // -179.9 degrees per unit over [-1, 1]: made a full turn, the angle at native 0.2 kept.
+  const LinearAxis p{-179.9 * kDeg, 30.0 * kDeg};
+  const json pan = axis_block(p, -1, 1, true, 0.2, notes);
+  const double lo = pan["angle_deg"][0].get<double>(), hi = pan["angle_deg"][1].get<double>();
+  EXPECT_DOUBLE_EQ(lo - hi, 360.0);
+  EXPECT_NEAR(lo + (hi - lo) * (0.2 + 1.0) / 2.0, p.at(0.2) / kDeg, 0.001);
+  // 45.2 degrees per unit from -45: -90.2 at native -1, so the range starts where it is -90.
+  const json tilt = axis_block({45.2 * kDeg, -45.0 * kDeg}, -1, 1, false, 0.0, notes);
   EXPECT_EQ(tilt["angle_deg"][0], -90.0);
+  EXPECT_NEAR(tilt["native"][0].get<double>(), -45.0 / 45.2, 2e-6);
   EXPECT_NEAR(tilt["angle_deg"][1].get<double>(), 0.2, 1e-9);
+  EXPECT_EQ(tilt["native"][1], 1.0);
   EXPECT_EQ(notes.size(), 2u);
 }
 

@@ -77,12 +77,18 @@ void expect_matches_truth(const json& block, const ptzcov::camsim::SimCamera& tr
         << "zoom " << z << ": fitted " << fitted.zoom.to_alpha(z) / kDeg << " deg, camsim "
         << want / kDeg << " deg";
   }
-  for (double pan = -0.95; pan <= 0.95; pan += 0.19) {
-    for (double tilt : {-0.9, -0.5, -0.2, 0.0}) {
+  // Native poses over the camera's whole range (camsim's native units: generic, degrees or
+  // tenths of a degree).
+  const auto& tp = truth.cal.pan;
+  const auto& tt = truth.cal.tilt;
+  for (int i = 0; i <= 10; ++i) {
+    const double pan = tp.native_min + (tp.native_max - tp.native_min) * (0.025 + 0.095 * i);
+    for (int j = 0; j <= 3; ++j) {
+      const double tilt = tt.native_min + (tt.native_max - tt.native_min) * (0.05 + 0.3 * j);
       const Eigen::Vector3d a = drivers::direction(fitted, pan, tilt);
       const Eigen::Vector3d b = drivers::direction(truth.cal, pan, tilt);
       EXPECT_LT(std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg, kDirectionToleranceDeg)
-          << "native pan " << pan << " tilt " << tilt;
+          << truth.id << ": native pan " << pan << " tilt " << tilt;
     }
   }
 }
@@ -100,12 +106,13 @@ class Calibrate : public ::testing::Test {
     sim_ = nullptr;
     scene_ = nullptr;
   }
-  // camsim's printed configuration with `id`'s block replaced by what an installer would write
-  // before calibrating: a level mount, ONVIF's usual generic pan/tilt, a guessed lens.
+  // camsim's printed configuration with `id`'s block (an ONVIF camera's) replaced by what an
+  // installer would write before calibrating: a level mount, ONVIF's usual generic pan/tilt, a
+  // guessed lens. A vendor camera's block stays as printed: its mount (ISAPI: and its lens).
   static fs::path naive_config(const fs::path& dir, const std::string& id) {
     json doc = json::parse(sim_->print_config(false));
     for (auto& c : doc["cameras"]) {
-      if (c["id"] != id) continue;
+      if (c["id"] != id || c["driver"] != "onvif") continue;
       c["calibration"] = {{"mount", {{"yaw_deg", 0}, {"pitch_deg", 0}, {"roll_deg", 0}}},
                           {"pan", {{"native", {-1, 1}}, {"angle_deg", {-180, 180}}}},
                           {"tilt", {{"native", {-1, 1}}, {"angle_deg", {-90, 0}}}},
@@ -170,6 +177,26 @@ TEST_F(Calibrate, ATurnedMountWithItsPanWiredBackwardsIsFound) {
   write(config, doc.dump(2));
   const Outcome check = ptzcov::test::run({PTZCOVD_BIN, "--check-config", config.string()});
   EXPECT_EQ(check.code, 0) << check.out << check.err;
+}
+
+// The vendor drivers' native units: VAPIX degrees with pan clockwise, ISAPI tenths of a degree
+// with pan clockwise and tilt rising downwards.
+TEST_F(Calibrate, VapixAndIsapiCamerasInTheirOwnUnits) {
+  for (const auto& [id, tags] :
+       {std::pair{"cam3", std::vector<std::string>{"0:0.35:2.6,1.9,0", "2:0.06:2.3,1.5,0"}},
+        std::pair{"cam4", std::vector<std::string>{"1:0.35:3.4,4.7,0", "3:0.06:3.0,4.3,0"}}}) {
+    const fs::path dir = ptzcov::test::fresh_scratch_dir("calibrate", id);
+    const fs::path config = naive_config(dir, id);
+    const Outcome r = calibrate({"--config", config.string(), "--camera", id, "--tag", tags[0],
+                                 "--tag", tags[1], "--write"});
+    ASSERT_EQ(r.code, 0) << id << ": " << r.err;
+    const json doc = ptzcov::fields::parse(ptzcov::test::slurp(config), "config", true);
+    for (const auto& c : doc["cameras"])
+      if (c["id"] == id) expect_matches_truth(c["calibration"], truth_of(*scene_, id), r.err);
+    EXPECT_NE(r.err.find("rising native pan turns right"), std::string::npos) << r.err;
+    const Outcome check = ptzcov::test::run({PTZCOVD_BIN, "--check-config", config.string()});
+    EXPECT_EQ(check.code, 0) << check.out << check.err;
+  }
 }
 
 TEST_F(Calibrate, BadInputNamesTheOptionOrFieldAndExits2) {

@@ -499,8 +499,8 @@ Result measure_with_tags(const Options& o) {
   json t = json::array();
   for (const auto& [z, a] : table.points) t.push_back({z, std::round(a / kDeg * 1e4) / 1e4});
   res.block = {{"mount", o.mount_json},
-               {"pan", axis_block(fit.pan, r.pan.min, r.pan.max, true, notes)},
-               {"tilt", axis_block(fit.tilt, r.tilt.min, r.tilt.max, false, notes)},
+               {"pan", axis_block(fit.pan, r.pan.min, r.pan.max, true, base.pan, notes)},
+               {"tilt", axis_block(fit.tilt, r.tilt.min, r.tilt.max, false, base.tilt, notes)},
                {"zoom", {{"table", t}}}};
   auto& s = res.summary;
   s.push_back("images: " + std::to_string(m.obs.size()) + " tag sightings, " +
@@ -534,24 +534,22 @@ Result measure_with_tags(const Options& o) {
   // Against what the configuration says now: where would it have pointed?
   if (o.configured) {
     try {
-      const drivers::Calibration now = drivers::calibration_from_json(
+      // A vendor camera's block may leave pan or tilt to the camera: compare what it gives.
+      const drivers::CalibrationSpec now = drivers::calibration_spec_from_json(
           *o.configured, o.camera.calibration.position, "configured");
-      LinearAxis cp{
-          (now.pan.angle_at_max - now.pan.angle_at_min) / (now.pan.native_max - now.pan.native_min),
-          0.0};
-      cp.offset = now.pan.angle_at_min - cp.scale * now.pan.native_min;
-      if ((cp.scale > 0) != (fit.pan.scale > 0))
-        s.push_back("configured pan: its sign is WRONG (the camera turns the other way)");
-      s.push_back("configured pan: off by " + fmt((cp.at(base.pan) - fit.pan.at(base.pan)) / kDeg) +
-                  " deg at the start pose");
-      LinearAxis ct{(now.tilt.angle_at_max - now.tilt.angle_at_min) /
-                        (now.tilt.native_max - now.tilt.native_min),
-                    0.0};
-      ct.offset = now.tilt.angle_at_min - ct.scale * now.tilt.native_min;
-      if ((ct.scale > 0) != (fit.tilt.scale > 0)) s.push_back("configured tilt: its sign is WRONG");
-      s.push_back("configured tilt: off by " +
-                  fmt((ct.at(base.tilt) - fit.tilt.at(base.tilt)) / kDeg) +
-                  " deg at the start pose");
+      const auto compare = [&](const std::optional<drivers::AxisMap>& a, const LinearAxis& fitted,
+                               double native, const char* name) {
+        if (!a) return;
+        LinearAxis c{(a->angle_at_max - a->angle_at_min) / (a->native_max - a->native_min), 0.0};
+        c.offset = a->angle_at_min - c.scale * a->native_min;
+        if ((c.scale > 0) != (fitted.scale > 0))
+          s.push_back(std::string("configured ") + name +
+                      ": its sign is WRONG (the camera turns the other way)");
+        s.push_back(std::string("configured ") + name + ": off by " +
+                    fmt((c.at(native) - fitted.at(native)) / kDeg) + " deg at the start pose");
+      };
+      compare(now.pan, fit.pan, base.pan, "pan");
+      compare(now.tilt, fit.tilt, base.tilt, "tilt");
     } catch (const std::exception& e) {
       s.push_back(std::string("configured calibration not compared: ") + e.what());
     }
@@ -576,7 +574,7 @@ Result from_marks(const Options& o) {
   res.block = {{"zoom", {{"table", t}}}};
   if (marks.pan)
     res.block["pan"] =
-        axis_block(*marks.pan, marks.pan_native_min, marks.pan_native_max, true, notes);
+        axis_block(*marks.pan, marks.pan_native_min, marks.pan_native_max, true, 0.0, notes);
   for (const auto& z : marks.zoom)
     res.summary.push_back("zoom " + fmt(z.zoom, 4) + ": alpha " + fmt(z.alpha / kDeg, 4) + " deg" +
                           (law ? " (lens law " + fmt(law->alpha(z.zoom) / kDeg, 4) + ")" : ""));
@@ -644,7 +642,7 @@ int run_calibrate(Args args) {
                  o.camera.id.c_str(), o.config_path.c_str());
     return 0;
   }
-  std::cout << block.dump(2) << "\n";
+  std::cout << block_text(block, 0) << "\n";
   return 0;
 }
 

@@ -90,10 +90,11 @@ std::vector<PanTiltFit> initial_guesses(const Observation& base, double du_dpan,
 // A span within this of a full turn is one: a pan that turns all the way round wraps.
 inline constexpr double kFullTurnSlackDeg = 2.0;
 
-// The axis over the native range [lo, hi] as the config's {"native", "angle_deg"} (a pan span
-// near a full turn made exactly one, tilt ends just beyond +-90 degrees pulled in); `notes` tells
+// The axis over the native range [lo, hi] as the config's {"native", "angle_deg"}: a pan span
+// near a full turn made exactly one (its angle at native `pivot`, where it was measured, kept),
+// a tilt range whose map reaches just beyond +-90 degrees cut where it reaches 90; `notes` tells
 // what was adjusted.
-nlohmann::json axis_block(const LinearAxis& a, double lo, double hi, bool pan,
+nlohmann::json axis_block(const LinearAxis& a, double lo, double hi, bool pan, double pivot,
                           std::vector<std::string>& notes);
 
 struct ZoomSample {
@@ -134,6 +135,10 @@ MarksResult read_marks(const nlohmann::json& doc, const std::string& name);
 // camera; the result is checked to parse to the same document but for that block.
 std::string splice_calibration(const std::string& text, const std::string& camera_id,
                                const nlohmann::json& block, const std::string& name);
+
+// A calibration block as the splice writes it: one line per member ("mount", "pan", "tilt",
+// "zoom"), the closing brace at `indent` columns.
+std::string block_text(const nlohmann::json& block, std::size_t indent);
 
 // Writes `text` to `path` through a temporary file in the same directory, fsync and rename,
 // keeping the file's mode (and owner, where allowed). std::runtime_error naming the path.

@@ -187,35 +187,45 @@ std::vector<PanTiltFit> initial_guesses(const Observation& base, double du_dpan,
   return out;
 }
 
-json axis_block(const LinearAxis& a, double lo, double hi, bool pan,
+json axis_block(const LinearAxis& a, double lo, double hi, bool pan, double pivot,
                 std::vector<std::string>& notes) {
-  double at_lo = a.at(lo) / kDeg, at_hi = a.at(hi) / kDeg;
-  const char* name = pan ? "pan" : "tilt";
+  LinearAxis m = a;
+  double at_lo = m.at(lo) / kDeg, at_hi = m.at(hi) / kDeg;
   if (pan) {
     const double span = at_hi - at_lo;
     if (std::abs(std::abs(span) - 360.0) < kFullTurnSlackDeg && std::abs(span) != 360.0) {
       // A camera that turns all the way round: the model must know that every pan is reachable.
-      const double mid = round_to(0.5 * (at_lo + at_hi), 0.001);
-      const double half = span > 0 ? 180.0 : -180.0;
+      // The scale gives way about the pose measured at, where the fit is best.
       std::ostringstream s;
       s << "pan: the fitted span " << round_to(span, 0.001)
         << " degrees is taken as a full turn (the pan wraps)";
       notes.push_back(s.str());
-      at_lo = mid - half;
-      at_hi = mid + half;
+      const double angle = m.at(pivot);
+      m.scale = (span > 0 ? 2.0 : -2.0) * std::numbers::pi / (hi - lo);
+      m.offset = angle - m.scale * pivot;
+      at_lo = round_to(m.at(lo) / kDeg, 0.001);
+      at_hi = at_lo + (span > 0 ? 360.0 : -360.0);
     }
   } else {
-    for (double* end : {&at_lo, &at_hi}) {
-      if (std::abs(*end) > 90.0 && std::abs(*end) < 91.0) {
-        std::ostringstream s;
-        s << "tilt: the fitted end " << round_to(*end, 0.001) << " degrees is taken as "
-          << (*end > 0 ? 90 : -90);
-        notes.push_back(s.str());
-        *end = *end > 0 ? 90.0 : -90.0;
-      }
+    // An end a little beyond straight down (or up): the native range stops where the map
+    // reaches 90 degrees, the map itself unchanged.
+    const double grid = (hi - lo) * 1e-6;
+    for (double* end : {&lo, &hi}) {
+      const double angle = m.at(*end) / kDeg;
+      if (std::abs(angle) <= 90.0 || std::abs(angle) >= 91.0) continue;
+      const double limit = (angle > 0 ? 90.0 : -90.0) * kDeg;
+      double native = (limit - m.offset) / m.scale;
+      native = end == &lo ? std::ceil(native / grid) * grid : std::floor(native / grid) * grid;
+      std::ostringstream s;
+      s << "tilt: the fitted map reaches " << round_to(angle, 0.001) << " degrees at native "
+        << *end << ": its native range stops at " << native << " (" << (angle > 0 ? 90 : -90)
+        << " degrees)";
+      notes.push_back(s.str());
+      *end = native;
     }
+    at_lo = std::clamp(round_to(m.at(lo) / kDeg, 0.001), -90.0, 90.0);
+    at_hi = std::clamp(round_to(m.at(hi) / kDeg, 0.001), -90.0, 90.0);
   }
-  (void)name;
   return {{"native", {lo, hi}}, {"angle_deg", {round_to(at_lo, 0.001), round_to(at_hi, 0.001)}}};
 }
 
@@ -490,12 +500,16 @@ class Scanner {
 // One line, with spaces after ':' and ',': how the example config writes small objects.
 std::string inline_dump(const json& j) {
   if (j.is_object()) {
+    // The order the example config writes them in, then the rest (sorted).
+    static const char* const kOrder[] = {"yaw_deg", "pitch_deg", "roll_deg", "native", "angle_deg"};
+    std::vector<std::string> keys;
+    for (const char* k : kOrder)
+      if (j.contains(k)) keys.emplace_back(k);
+    for (const auto& [k, v] : j.items())
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
     std::string s = "{";
-    bool first = true;
-    for (const auto& [k, v] : j.items()) {
-      s += (first ? "" : ", ") + json(k).dump() + ": " + inline_dump(v);
-      first = false;
-    }
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      s += (i ? ", " : "") + json(keys[i]).dump() + ": " + inline_dump(j[keys[i]]);
     return s + "}";
   }
   if (j.is_array()) {
@@ -511,6 +525,8 @@ std::size_t column_of(const std::string& text, std::size_t pos) {
   return nl == std::string::npos ? pos : pos - nl - 1;
 }
 
+}  // namespace
+
 std::string block_text(const json& block, std::size_t indent) {
   const std::string pad(indent + 2, ' ');
   std::string s = "{";
@@ -522,8 +538,6 @@ std::string block_text(const json& block, std::size_t indent) {
   }
   return s + "\n" + std::string(indent, ' ') + "}";
 }
-
-}  // namespace
 
 std::string splice_calibration(const std::string& text, const std::string& camera_id,
                                const json& block, const std::string& name) {
