@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -71,8 +72,10 @@ void expect_matches_truth(const json& block, const ptzcov::camsim::SimCamera& tr
       drivers::calibration_from_json(block, truth.cal.position, "calibration");
   const std::vector<double> zooms = measured_zooms(err);
   EXPECT_GE(zooms.size(), 5u) << err;
+  double worst_alpha = 0.0, worst_direction = 0.0;
   for (double z : zooms) {
     const double want = truth.cal.zoom.to_alpha(z);
+    worst_alpha = std::max(worst_alpha, std::abs(fitted.zoom.to_alpha(z) - want) / want);
     EXPECT_NEAR(fitted.zoom.to_alpha(z), want, kAlphaTolerance * want)
         << "zoom " << z << ": fitted " << fitted.zoom.to_alpha(z) / kDeg << " deg, camsim "
         << want / kDeg << " deg";
@@ -87,10 +90,15 @@ void expect_matches_truth(const json& block, const ptzcov::camsim::SimCamera& tr
       const double tilt = tt.native_min + (tt.native_max - tt.native_min) * (0.05 + 0.3 * j);
       const Eigen::Vector3d a = drivers::direction(fitted, pan, tilt);
       const Eigen::Vector3d b = drivers::direction(truth.cal, pan, tilt);
-      EXPECT_LT(std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg, kDirectionToleranceDeg)
+      const double off = std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg;
+      worst_direction = std::max(worst_direction, off);
+      EXPECT_LT(off, kDirectionToleranceDeg)
           << truth.id << ": native pan " << pan << " tilt " << tilt;
     }
   }
+  // The figures docs/calibration.md quotes.
+  std::printf("%s: %zu zooms measured, worst alpha error %.3f %%, worst direction error %.4f deg\n",
+              truth.id.c_str(), zooms.size(), 100.0 * worst_alpha, worst_direction);
 }
 
 class Calibrate : public ::testing::Test {
@@ -175,6 +183,32 @@ TEST_F(Calibrate, ATurnedMountWithItsPanWiredBackwardsIsFound) {
   json doc = ptzcov::fields::parse(before, "config", true);
   doc["cameras"][1]["calibration"] = block;
   write(config, doc.dump(2));
+  const Outcome check = ptzcov::test::run({PTZCOVD_BIN, "--check-config", config.string()});
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+}
+
+// The manual method merged into a configured block: its zoom and pan replace the configured
+// ones, the mount and tilt stay, and the daemon takes the result.
+TEST_F(Calibrate, TwoMarkMeasurementsMergeIntoTheConfiguredBlock) {
+  const fs::path dir = ptzcov::test::fresh_scratch_dir("calibrate", "marks");
+  const fs::path config = naive_config(dir, "cam1");
+  write(dir / "marks.json", R"({"image": [640, 360], "distance_m": 5, "separation_m": 0.5,
+    "zoom": [{"native": 0, "a": [300, 180], "b": [340, 180]},
+             {"native": 1, "a": [100, 180], "b": [540, 180]}],
+    "pan": {"native_range": [-1, 1], "a": 0.1, "b": 0.1318, "bearing_deg_a": 10}})");
+  const Outcome r = calibrate({"--marks", (dir / "marks.json").string(), "--config",
+                               config.string(), "--camera", "cam1", "--write"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = ptzcov::fields::parse(ptzcov::test::slurp(config), "config", true);
+  const json& block = doc["cameras"][0]["calibration"];
+  EXPECT_EQ(block["tilt"]["angle_deg"], json::array({-90, 0}));  // kept
+  EXPECT_EQ(block["mount"]["yaw_deg"], 0);
+  // 40 px for 0.5 m at 5 m: f = 400 px (centred marks: 20 px = f tan(atan(0.05))); 440 px: 4400.
+  ASSERT_EQ(block["zoom"]["table"].size(), 2u);
+  EXPECT_NEAR(block["zoom"]["table"][0][1].get<double>(), std::atan(180.0 / 400.0) / kDeg, 1e-3);
+  EXPECT_NEAR(block["zoom"]["table"][1][1].get<double>(), std::atan(180.0 / 4400.0) / kDeg, 1e-3);
+  // A to B clockwise: the angle falls as the native pan rises.
+  EXPECT_GT(block["pan"]["angle_deg"][0].get<double>(), block["pan"]["angle_deg"][1].get<double>());
   const Outcome check = ptzcov::test::run({PTZCOVD_BIN, "--check-config", config.string()});
   EXPECT_EQ(check.code, 0) << check.out << check.err;
 }
