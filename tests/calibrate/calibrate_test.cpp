@@ -137,9 +137,15 @@ class Calibrate : public ::testing::Test {
 TEST_F(Calibrate, ALevelCameraGetsCamsimsCalibrationAndTheDaemonTakesIt) {
   const fs::path dir = ptzcov::test::fresh_scratch_dir("calibrate", "level");
   const fs::path config = naive_config(dir, "cam1");
+  fs::permissions(config, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
   const Outcome r = calibrate({"--config", config.string(), "--camera", "cam1", "--tag",
                                "0:0.35:2.6,1.9,0", "--tag", "2:0.06:2.3,1.5,0", "--write"});
   ASSERT_EQ(r.code, 0) << r.err;
+  // Replaced through a rename, its mode kept (0640), no temporary file left beside it.
+  EXPECT_EQ(fs::status(config).permissions(),
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".calibrate-"), std::string::npos) << e.path();
   EXPECT_EQ(r.out, "");  // --write: the block goes to the file
   const std::string text = ptzcov::test::slurp(config);
   EXPECT_EQ(text.rfind("// the site's configuration, before calibration\n", 0), 0u);
