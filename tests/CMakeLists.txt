@@ -71,4 +71,5 @@ if(PTZCOV_BUILD_API)
   add_subdirectory(web)
   add_subdirectory(docs)
   add_subdirectory(packaging)
+  add_subdirectory(calibrate)  # ptzcov calibrate against camsim, its block checked by ptzcovd
 endif()

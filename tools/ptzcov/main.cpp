@@ -23,6 +23,8 @@ constexpr Command kCommands[] = {
      "query one ONVIF camera: device, profiles, PTZ ranges, status"},
     {"detect", ptzcov::cli::run_detect, "detect AprilTags in images, with their poses"},
     {"token", ptzcov::cli::run_token, "new, list and revoke ptzcovd's API tokens (hashes at rest)"},
+    {"calibrate", ptzcov::cli::run_calibrate,
+     "measure a camera's angle of view and pan/tilt maps; write its calibration block"},
 };
 
 void print_usage(std::FILE* out) {
