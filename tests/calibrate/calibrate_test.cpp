@@ -306,11 +306,12 @@ TEST_F(Calibrate, AnUnreachableOrSilentCameraFailsWithExit1) {
   (void)dir;
 }
 
-// The commands of docs/calibration.md's `<!-- test: calibrate -->` block, run as written against
-// the demo scene's cam1 (the example config's camera), its config at the path the docs use
-// mapped to a scratch file, and the marks file of the `<!-- test: calibrate-marks -->` block.
+// The commands of docs/calibration.md's `<!-- example: calibrate -->` block, run as written
+// against the demo scene's cam1 (the example config's camera), its config at the path the docs
+// use mapped to a scratch file, and the marks file of the `<!-- example: calibrate-marks -->`
+// block; the page's sample `<!-- example: calibration -->` block passes ptzcovd --check-config.
 std::string fenced_block(const std::string& doc, const std::string& marker) {
-  const std::size_t at = doc.find("<!-- test: " + marker + " -->");
+  const std::size_t at = doc.find("<!-- example: " + marker + " -->");
   if (at == std::string::npos) return {};
   const std::size_t open = doc.find("```", at);
   const std::size_t body = doc.find('\n', open) + 1;
@@ -333,6 +334,7 @@ TEST(CalibrateDocs, TheGuidesCommandsRunAsWritten) {
   // One command per line; a trailing backslash continues it.
   std::istringstream in(commands);
   std::string line, cmd;
+  std::string first_summary;
   int ran = 0;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\\') {
@@ -357,9 +359,32 @@ TEST(CalibrateDocs, TheGuidesCommandsRunAsWritten) {
     if (argv.empty() || argv[0].starts_with("#")) continue;
     const Outcome r = ptzcov::test::run(argv);
     EXPECT_EQ(r.code, 0) << line << "\n" << r.out << r.err;
+    if (ran == 0) first_summary = r.err;
     ++ran;
   }
   EXPECT_GE(ran, 3);
+  // The page's sample summary is the first command's, line by line, any number for a number.
+  const auto shapes = [](const std::string& text) {
+    static const std::regex number(R"(-?[0-9]+(\.[0-9]+)?)");
+    std::vector<std::string> out;
+    std::istringstream lines(text);
+    for (std::string l; std::getline(lines, l);)
+      if (l.starts_with("ptzcov calibrate: ")) out.push_back(std::regex_replace(l, number, "#"));
+    return out;
+  };
+  const std::string printed = fenced_block(doc, "calibrate-output");
+  ASSERT_FALSE(printed.empty());
+  EXPECT_EQ(shapes(first_summary), shapes(printed)) << first_summary;
+  // The page's sample block, as the calibration of the same camera, is a valid configuration.
+  const std::string sample = fenced_block(doc, "calibration");
+  ASSERT_FALSE(sample.empty());
+  json with_sample = ptzcov::fields::parse(sim.print_config(false), "config", true);
+  with_sample["cameras"][0]["calibration"] =
+      ptzcov::fields::parse("{" + sample + "}", "sample", true)["calibration"];
+  write(dir / "sample.json", with_sample.dump(2));
+  const Outcome checked =
+      ptzcov::test::run({PTZCOVD_BIN, "--check-config", (dir / "sample.json").string()});
+  EXPECT_EQ(checked.code, 0) << checked.out << checked.err;
   // The written block is camsim's to the tolerances above, at the measured zooms.
   const json written =
       ptzcov::fields::parse(ptzcov::test::slurp(dir / "ptzcovd.json"), "config", true);

@@ -246,4 +246,8 @@ export const KINDS = {
   output: "examples.test.mjs: what the block before it printed (compared by shape)",
   diagram: "not an example: a picture in text, not executed",
   log: "examples.test.mjs: log lines quoted; each literal part must be in the sources",
+  calibrate: "tests/calibrate (CalibrateDocs): ptzcov calibrate's commands, run against camsim",
+  "calibrate-marks": "tests/calibrate (CalibrateDocs): the marks file those commands read",
+  "calibrate-output": "tests/calibrate (CalibrateDocs): what the first command printed, by shape",
+  calibration: "tests/calibrate (CalibrateDocs): a calibration block, in a config, --check-config",
 };
