@@ -19,6 +19,7 @@ option(PTZCOV_BUILD_API "Build the REST/WebSocket API and ptzcovd" ON)
 
 include(cmake/Warnings.cmake)
 include(cmake/Beast.cmake)
+include(cmake/NodeTests.cmake)
 # The install prefix defaults to /usr, where the Debian package (packaging/) puts everything: the
 # build tree's ptzcovd, which `cpack` packs, then looks for its dashboard where the package has it.
 if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)

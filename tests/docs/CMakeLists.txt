@@ -5,20 +5,9 @@
 find_program(PTZCOV_NODE node)
 find_program(PTZCOV_NPM npm)
 if(PTZCOV_NODE AND PTZCOV_NPM)
-  # name:file:timeout (s)
-  foreach(entry "openapi_lint:lint:60" "openapi_prism:prism.test.mjs:150" "api_page:api_page.test.mjs:30"
-                "configuration:configuration.test.mjs:60" "examples:examples.test.mjs:150")
-    string(REPLACE ":" ";" entry "${entry}")
-    list(GET entry 0 name)
-    list(GET entry 1 file)
-    list(GET entry 2 timeout)
-    add_test(NAME docs.${name}
-             COMMAND ${CMAKE_COMMAND} -E env PTZCOV_BIN=$<TARGET_FILE:ptzcov>
-                     PTZCOVD_BIN=$<TARGET_FILE:ptzcovd>
-                     PTZCOV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-                     ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${file})
-    set_tests_properties(docs.${name} PROPERTIES TIMEOUT ${timeout} LABELS integration)
-  endforeach()
+  ptzcov_node_tests(docs ENTRIES "openapi_lint:lint:60" "openapi_prism:prism.test.mjs:150"
+                    "api_page:api_page.test.mjs:30" "configuration:configuration.test.mjs:60"
+                    "examples:examples.test.mjs:150")
   # npm ci is not safe to run twice at once in one directory: the first test to need it installs.
   set_tests_properties(docs.openapi_lint docs.openapi_prism docs.api_page docs.configuration
                        docs.examples PROPERTIES RESOURCE_LOCK ptzcov_docs_npm)

@@ -7,21 +7,10 @@ if(PTZCOV_NODE AND PTZCOV_NPM AND PTZCOV_CHROMIUM)
   # web.dashboard_tags: the found tags, the scan and the snapshots (camsim's tags section).
   # The tags test waits for a full scan (about 20 s in a release build, longer under sanitizers).
   # web.dashboard_obstacles: adding, dragging and deleting a box (admin; an operator is refused).
-  foreach(entry "dashboard:dashboard.test.mjs:120" "dashboard_tags:tags.test.mjs:180"
-                "dashboard_obstacles:obstacles.test.mjs:120")
-    string(REPLACE ":" ";" entry "${entry}")
-    list(GET entry 0 name)
-    list(GET entry 1 file)
-    list(GET entry 2 timeout)
-    add_test(NAME web.${name}
-             COMMAND ${CMAKE_COMMAND} -E env PTZCOV_BIN=$<TARGET_FILE:ptzcov>
-                     PTZCOVD_BIN=$<TARGET_FILE:ptzcovd>
-                     PTZCOV_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-                     PTZCOV_CHROMIUM=${PTZCOV_CHROMIUM}
-                     PTZCOV_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output
-                     ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${file})
-    set_tests_properties(web.${name} PROPERTIES TIMEOUT ${timeout} LABELS integration)
-  endforeach()
+  ptzcov_node_tests(web ENTRIES "dashboard:dashboard.test.mjs:120" "dashboard_tags:tags.test.mjs:180"
+                             "dashboard_obstacles:obstacles.test.mjs:120"
+                    ENV PTZCOV_CHROMIUM=${PTZCOV_CHROMIUM}
+                        PTZCOV_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output)
 else()
   message(STATUS "web: node/npm or chromium missing, dashboard test skipped")
 endif()
