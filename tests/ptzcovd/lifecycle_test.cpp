@@ -156,14 +156,21 @@ TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
   const fs::path dir = fresh_dir("notify-ready");
   test::write_daemon_files(sim, dir);
   std::atomic<int> health_at_ready{-1};
+  // No std::regex or stream on this thread: libstdc++ fills its ctype<char>::narrow cache
+  // lazily, and ThreadSanitizer reports that as a race with the main thread's regexes.
   NotifySocket notify(dir / "notify.sock", [&](const std::string& m) {
-    std::smatch port;
     if (health_at_ready.load() != -1 || m.find("READY=1") == std::string::npos) return;
-    if (!std::regex_search(m, port, std::regex("listening on http://127\\.0\\.0\\.1:([0-9]+)/"))) {
+    const std::string prefix = "listening on http://127.0.0.1:";
+    const std::size_t at = m.find(prefix);
+    int port = 0;
+    for (std::size_t i = at == std::string::npos ? m.size() : at + prefix.size();
+         i < m.size() && m[i] >= '0' && m[i] <= '9'; ++i)
+      port = port * 10 + (m[i] - '0');
+    if (port <= 0 || port > 65535) {
       health_at_ready = 0;
       return;
     }
-    health_at_ready = test::http(std::stoi(port[1]), "GET", "/api/v1/health", {}, "").status;
+    health_at_ready = test::http(port, "GET", "/api/v1/health", {}, "").status;
   });
   const auto started = start_notifying(dir, "400000");
   test::DaemonProcess& daemon = *started;
