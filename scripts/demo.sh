@@ -53,12 +53,15 @@ done
 echo "   a ptzcovd configuration for these cameras: $out/ptzcovd.json"
 
 port=${PTZCOV_DEMO_PORT:-8080}
-tokens=$out/tokens.txt
-if [ ! -s "$tokens" ]; then  # kept across runs so that a bookmarked dashboard link stays valid
-  umask 077
-  printf 'admin %s\n' "$(head -c 18 /dev/urandom | base64 | tr '+/' '-_')" > "$tokens"
+# The token file holds only the token's hash, as on a site; the demo keeps the token itself in
+# admin-token (0600) for the link it prints. Both are kept across runs so that a bookmarked
+# dashboard link stays valid.
+tokens=$out/tokens
+if [ ! -s "$tokens" ] || [ ! -s "$out/admin-token" ]; then
+  rm -f "$tokens" "$out/admin-token" "$out/tokens.txt"
+  (umask 077 && "$bin" token new --role admin --id demo --file "$tokens" 2> /dev/null > "$out/admin-token")
 fi
-token=$(awk '$1 == "admin" { print $2; exit }' "$tokens")
+token=$(cat "$out/admin-token")
 echo "== ptzcovd on the simulated cameras (state in $out/state)"
 "$PTZCOVD_BIN" --config "$out/ptzcovd.json" --state-dir "$out/state" --listen "127.0.0.1:$port" \
   --token-file "$tokens" --web-root "$root/web" 2> "$out/ptzcovd.log" &
