@@ -50,6 +50,7 @@ for i in $(seq 0 $((cameras - 1))); do
   "$bin" probe "$url" --user admin --password ptzcov-demo
 done
 "$bin" camsim "$scene" --port-base 8081 --print-config > "$out/ptzcovd.json"
+chmod 0600 "$out/ptzcovd.json"  # it holds the cameras' passwords (ptzcovd warns otherwise)
 echo "   a ptzcovd configuration for these cameras: $out/ptzcovd.json"
 
 port=${PTZCOV_DEMO_PORT:-8080}
