@@ -294,4 +294,8 @@ std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality) {
   return bytes;
 }
 
+void prepare_jpeg_encoder() {
+  (void)encode_jpeg(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0, 0, 0)));
+}
+
 }  // namespace ptzcov::camsim
