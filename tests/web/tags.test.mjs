@@ -1,6 +1,8 @@
 // The dashboard's tags, scan and snapshots in headless Chromium: ptzcovd starts on camsim's
-// printed configuration with its tags section (nothing handed over: the cameras scan at start and
-// find the demo room's two tags), and the page is checked against the daemon's own API.
+// printed configuration with its tags section (nothing handed over: the cameras find the demo
+// room's two tags themselves), and the page is checked against the daemon's own API. The scan is
+// started from the page's Scan button once the page is loaded, so that everything it shows of
+// the tags (markers, the scan's progress, the density's tag components) arrives live.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { randomBytes } from "node:crypto";
@@ -30,6 +32,7 @@ test("the dashboard draws the found tags, follows the scan and shows the snapsho
     assert.deepEqual(config.density.gaussians, [], "the printed density must not hand over the tags");
     // Cameras at rest look again every 2 s: the snapshots keep changing after the scan.
     config.tags.recheck_period_s = 2;
+    config.tags.scan.on_start = false;
     const configFile = path.join(tmp, "ptzcovd.json");
     fs.writeFileSync(configFile, JSON.stringify(config));
     const tokenFile = path.join(tmp, "tokens");
@@ -90,8 +93,12 @@ test("the dashboard draws the found tags, follows the scan and shows the snapsho
     await until("the stream to connect",
                 async () => (await page.getAttribute("#connection", "data-state")) === "open");
 
-    // The scan that starts with the daemon: done, both tags found.
-    const scan = await until("the start-up scan to finish", async () => {
+    // No tag yet: the density list has no tag component. Then the Scan button, as an operator.
+    assert.equal((await api("GET", "/tags")).tags.length, 0);
+    assert.equal(await page.$$eval("#gaussian-table tbody tr[data-source=tag]", (trs) => trs.length), 0);
+    await until("the Scan button", async () => page.isVisible("#btn-scan"));
+    await page.click("#btn-scan");
+    const scan = await until("the scan to finish", async () => {
       const s = await api("GET", "/scan");
       return s.state === "done" && s;
     }, 90000);  // about 20 s; the ceiling is for sanitizer builds
