@@ -91,7 +91,8 @@ function applyState(s) {
   maybeRefreshCoverage();
 }
 
-// The found tags changed (found, moved, forgotten): so did some camera's annotated look.
+// The found tags changed (found, moved, forgotten): so did some camera's annotated look, and
+// the density's tag components.
 let tagsKey = "";
 function applyTags(tags) {
   if (state) state.tags = tags;
@@ -103,6 +104,9 @@ function applyTags(tags) {
   if (key !== tagsKey) {
     tagsKey = key;
     snapshots.invalidate();
+    // The density's tag components follow the tags, and the stream's "density" message is only
+    // for the operators' changes: fetch it again.
+    density.refresh().catch((e) => showError(e, "loading the density"));
   }
 }
 
