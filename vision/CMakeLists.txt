@@ -30,4 +30,4 @@ target_include_directories(ptzcov_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_include_directories(ptzcov_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_vision
   PUBLIC ptzcov_flags ptzcov_camera ptzcov_coverage Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE apriltag::apriltag apriltag::apriltag-utils JPEG::JPEG Threads::Threads)
+  PRIVATE ptzcov_codecs apriltag::apriltag apriltag::apriltag-utils JPEG::JPEG Threads::Threads)

@@ -26,5 +26,5 @@ target_include_directories(ptzcov_camsim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(ptzcov_camsim
   PUBLIC ptzcov_flags ptzcov_camera ptzcov_soap ptzcov_scenario ${OpenCV_LIBS} nlohmann_json::nlohmann_json
          apriltag::apriltag apriltag::apriltag-utils
-  PRIVATE Boost::headers Threads::Threads)
+  PRIVATE ptzcov_codecs Boost::headers Threads::Threads)
 ptzcov_beast_sources(src/server.cpp)

@@ -11,9 +11,9 @@
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ptzcov/codecs/imencode.hpp"
 #include "ptzcov/coverage/quality.hpp"
 #include "ptzcov/coverage/sight.hpp"
 
@@ -306,7 +306,7 @@ std::vector<std::uint8_t> render_png_bytes(coverage::Engine& engine, const cover
                                            const RenderOptions& options) {
   const cv::Mat img = draw(engine, site, model, cameras, options);
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", img, png)) throw RenderError("PNG encoding failed");
+  if (!codecs::imencode(".png", img, png)) throw RenderError("PNG encoding failed");
   return png;
 }
 

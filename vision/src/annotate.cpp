@@ -6,8 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "ptzcov/codecs/imencode.hpp"
 
 namespace ptzcov::vision {
 
@@ -116,7 +117,8 @@ AnnotatedImage annotate(std::span<const std::uint8_t> bytes, std::span<const Det
   }
 
   try {
-    if (!cv::imencode(".jpg", image, out.jpeg, {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality}))
+    if (!codecs::imencode(".jpg", image, out.jpeg,
+                          {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality}))
       out.error = "the annotated image could not be encoded as JPEG";
   } catch (const cv::Exception& e) {
     out.error = "the annotated image could not be encoded as JPEG: " + e.err;

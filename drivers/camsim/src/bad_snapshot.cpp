@@ -6,7 +6,8 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+
+#include "ptzcov/codecs/imencode.hpp"
 
 namespace ptzcov::camsim {
 
@@ -102,7 +103,7 @@ const std::string& huge_png() {
     std::vector<std::uint8_t> bytes;
     // Run-length deflate suits a uniform image: about 90 KB, and the fastest of zlib's choices
     // (libpng's per-row filter search still makes this take a second).
-    cv::imencode(
+    codecs::imencode(
         ".png", grey, bytes,
         {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE});
     return std::string(bytes.begin(), bytes.end());

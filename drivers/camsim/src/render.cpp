@@ -11,8 +11,9 @@
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "ptzcov/codecs/imencode.hpp"
 
 namespace ptzcov::camsim {
 
@@ -290,12 +291,8 @@ std::uint8_t obstacle_grey(int face) {
 
 std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality) {
   std::vector<std::uint8_t> bytes;
-  cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
+  codecs::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
   return bytes;
-}
-
-void prepare_jpeg_encoder() {
-  (void)encode_jpeg(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0, 0, 0)));
 }
 
 }  // namespace ptzcov::camsim

@@ -2,8 +2,6 @@
 // deadlines and size limits; every request goes to its camera's SimDevice.
 #include "ptzcov/camsim/server.hpp"
 
-#include "ptzcov/camsim/render.hpp"
-
 #include <pthread.h>
 
 #include <csignal>
@@ -210,7 +208,6 @@ Server::~Server() {
 }
 
 void Server::start() {
-  prepare_jpeg_encoder();  // before the threads: they share OpenCV's codec registry
   for (auto& l : impl_->listeners) l->accept();
   for (int i = 0; i < std::max(1, impl_->options.threads); ++i) {
     impl_->threads.emplace_back([this] { impl_->ioc.run(); });

@@ -36,10 +36,4 @@ std::uint8_t obstacle_grey(int face);
 
 std::vector<std::uint8_t> encode_jpeg(const cv::Mat& image, int quality = 90);
 
-// Encodes one tiny image so that OpenCV builds its codec registry now. A server calls it
-// before its threads start: OpenCV builds the registry on first use, behind a static guard that
-// ThreadSanitizer cannot see in the uninstrumented library, so two threads' first snapshots
-// otherwise read as a race (CI saw it).
-void prepare_jpeg_encoder();
-
 }  // namespace ptzcov::camsim
