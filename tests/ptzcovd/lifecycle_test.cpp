@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <set>
 #include <thread>
@@ -104,18 +105,39 @@ std::unique_ptr<test::DaemonProcess> start_notifying(const fs::path& dir,
   return daemon;
 }
 
+// camsim, and ptzcovd on its cameras with its files in fresh_dir(name), started as systemd
+// starts a Type=notify service (start_notifying), its notify socket open before it starts.
+struct NotifiedDaemon {
+  NotifiedDaemon(const std::string& name, const char* watchdog_usec,
+                 std::function<void(const std::string&)> on_message = {})
+      : dir(fresh_dir(name)) {
+    if (!sim.ready()) return;
+    test::write_daemon_files(sim, dir);
+    notify.emplace(dir / "notify.sock", std::move(on_message));
+    started = start_notifying(dir, watchdog_usec);
+  }
+  // The API answers and READY=1 came.
+  testing::AssertionResult ready() {
+    if (!started) return testing::AssertionFailure() << "camsim did not start";
+    if (!started->ready()) return testing::AssertionFailure() << started->process().output();
+    if (!notify->wait_for("READY=1", 5s)) return testing::AssertionFailure() << "no READY=1";
+    return testing::AssertionSuccess();
+  }
+  test::DaemonProcess& daemon() { return *started; }
+
+  test::CamsimProcess sim{PTZCOV_BIN, kScene};
+  fs::path dir;
+  std::optional<NotifySocket> notify;
+  std::unique_ptr<test::DaemonProcess> started;
+};
+
 // READY=1 only once the API answers, WATCHDOG=1 at half the interval, STOPPING=1 and exit 0 on
 // SIGTERM within a few seconds.
 TEST(PtzcovdLifecycle, NotifiesSystemdAndStopsCleanlyOnSigterm) {
-  test::CamsimProcess sim(PTZCOV_BIN, kScene);
-  ASSERT_TRUE(sim.ready());
-  const fs::path dir = fresh_dir("notify");
-  test::write_daemon_files(sim, dir);
-  NotifySocket notify(dir / "notify.sock");
-  const auto started = start_notifying(dir, "400000");
-  test::DaemonProcess& daemon = *started;
-  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
-  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  NotifiedDaemon rig("notify", "400000");
+  ASSERT_TRUE(rig.ready());
+  test::DaemonProcess& daemon = rig.daemon();
+  NotifySocket& notify = *rig.notify;
   EXPECT_EQ(test::http(daemon.port(), "GET", "/api/v1/health", {}, "").status, 200);
   ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s));
   ASSERT_TRUE(notify.wait_for("STATUS=iteration", 10s));
@@ -151,14 +173,10 @@ std::uint64_t monotonic_usec() {
 // before the daemon's next message is read) a request to the port its STATUS names gets 200.
 // WATCHDOG=1 comes at half of WATCHDOG_USEC: 400 ms gives one each 200 ms, about 10 in 2 s.
 TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
-  test::CamsimProcess sim(PTZCOV_BIN, kScene);
-  ASSERT_TRUE(sim.ready());
-  const fs::path dir = fresh_dir("notify-ready");
-  test::write_daemon_files(sim, dir);
   std::atomic<int> health_at_ready{-1};
   // No std::regex or stream on this thread: libstdc++ fills its ctype<char>::narrow cache
   // lazily, and ThreadSanitizer reports that as a race with the main thread's regexes.
-  NotifySocket notify(dir / "notify.sock", [&](const std::string& m) {
+  NotifiedDaemon rig("notify-ready", "400000", [&](const std::string& m) {
     if (health_at_ready.load() != -1 || m.find("READY=1") == std::string::npos) return;
     const std::string prefix = "listening on http://127.0.0.1:";
     const std::size_t at = m.find(prefix);
@@ -172,10 +190,8 @@ TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
     }
     health_at_ready = test::http(port, "GET", "/api/v1/health", {}, "").status;
   });
-  const auto started = start_notifying(dir, "400000");
-  test::DaemonProcess& daemon = *started;
-  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
-  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  ASSERT_TRUE(rig.ready());
+  NotifySocket& notify = *rig.notify;
   for (int i = 0; i < 100 && health_at_ready == -1; ++i) std::this_thread::sleep_for(20ms);
   EXPECT_EQ(health_at_ready.load(), 200) << "READY=1 before the API answered";
   ASSERT_TRUE(notify.wait_for("WATCHDOG=1", 5s));
@@ -194,15 +210,10 @@ TEST(PtzcovdLifecycle, ReadyOnlyOnceTheListenerAnswersAndTheWatchdogAtItsRate) {
 // SIGHUP: RELOADING=1 with MONOTONIC_USEC (the clock at the reload's start, as systemd's
 // Type=notify-reload wants it), then READY=1 again once the files are read.
 TEST(PtzcovdLifecycle, SighupNotifiesReloadingThenReady) {
-  test::CamsimProcess sim(PTZCOV_BIN, kScene);
-  ASSERT_TRUE(sim.ready());
-  const fs::path dir = fresh_dir("notify-reload");
-  test::write_daemon_files(sim, dir);
-  NotifySocket notify(dir / "notify.sock");
-  const auto started = start_notifying(dir);
-  test::DaemonProcess& daemon = *started;
-  ASSERT_TRUE(daemon.ready()) << daemon.process().output();
-  ASSERT_TRUE(notify.wait_for("READY=1", 5s));
+  NotifiedDaemon rig("notify-reload", nullptr);
+  ASSERT_TRUE(rig.ready());
+  test::DaemonProcess& daemon = rig.daemon();
+  NotifySocket& notify = *rig.notify;
   EXPECT_EQ(count_containing(notify.messages(), "RELOADING=1"), 0u);
   for (int round = 1; round <= 2; ++round) {
     const std::uint64_t sent = monotonic_usec();
