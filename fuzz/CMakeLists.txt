@@ -53,7 +53,7 @@ endforeach()
 # of ptzcov_flags' sanitizers. The libraries are the project's CMake targets, so the fuzzer
 # follows their sources without a second list to keep up to date.
 add_compile_options(-fsanitize=fuzzer-no-link)
-foreach(_dir coverage fields scenario render drivers/camera drivers/fake drivers/soap drivers/http
+foreach(_dir coverage fields scenario codecs render drivers/camera drivers/fake drivers/soap drivers/http
              drivers/onvif drivers/vapix drivers/isapi daemon vision)
   add_subdirectory(${_root}/${_dir} ${CMAKE_CURRENT_BINARY_DIR}/lib/${_dir})
 endforeach()
