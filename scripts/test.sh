@@ -5,7 +5,8 @@
 #   scripts/test.sh --sanitize         address + undefined sanitizers in build-asan/, every test
 #                                      (no benchmarks)
 #   scripts/test.sh --sanitize=thread  ThreadSanitizer in build-tsan/: the daemon, API and ptzcovd
-#                                      tests, and the processes they start (ptzcov, ptzcovd)
+#                                      tests, and the processes they start (ptzcov, ptzcovd), and
+#                                      the core's thread pool
 # Extra arguments after the mode go to ctest (e.g. -L unit).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -36,9 +37,10 @@ case "$mode" in
     rm -rf "$reports"
     mkdir -p "$reports"
     export TSAN_OPTIONS=${TSAN_OPTIONS:-second_deadlock_stack=1:history_size=4:log_path=$reports/tsan:suppressions=$root/tests/tsan.supp}
-    PTZCOV_TARGETS="daemon_tests api_tests ptzcovd_tests" \
+    PTZCOV_TARGETS="daemon_tests api_tests ptzcovd_tests coverage_tests" \
       "$root/scripts/build.sh" -DPTZCOV_SANITIZE=thread -DPTZCOV_BUILD_BENCH=OFF "$sanitizer_flags"
-    ctest_args=(-R '^(daemon|api|ptzcovd)\.')
+    # and the core's thread pool (its spin-then-sleep hand-over)
+    ctest_args=(-R '^((daemon|api|ptzcovd)\.|coverage\.WorkerPool\.)')
     ;;
   *)
     export PTZCOV_BUILD_DIR=${PTZCOV_BUILD_DIR:-$root/build}

@@ -1,6 +1,26 @@
 #include "worker_pool.hpp"
 
+#include <chrono>
+
 namespace ptzcov::coverage {
+namespace {
+
+// Jobs come back to back (a diagram's passes, the law's iterations), a few tenths of a
+// millisecond apart on small sites, where a sleeping thread's wake-up was a tenth of the time.
+// So a thread that waits first yields for this long, then sleeps on the condition variable.
+constexpr auto kSpin = std::chrono::microseconds(100);
+
+template <class Ready>
+bool spin_until(Ready ready) {
+  const auto end = std::chrono::steady_clock::now() + kSpin;
+  do {
+    if (ready()) return true;
+    std::this_thread::yield();
+  } while (std::chrono::steady_clock::now() < end);
+  return ready();
+}
+
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) {
   for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
@@ -28,6 +48,7 @@ void WorkerPool::run(std::size_t count, const Task& task) {
   }
   wake_.notify_all();
   drain(0);
+  spin_until([&] { return finished_.load() == count; });
   std::unique_lock lock(mutex_);
   done_.wait(lock, [this] { return finished_ == count_; });
   task_ = nullptr;
@@ -56,9 +77,13 @@ void WorkerPool::drain(int slot) {
 void WorkerPool::worker_loop(int slot) {
   std::size_t seen = 0;
   for (;;) {
-    {
+    const auto woken = [&] { return stopping_ || generation_ != seen; };
+    if (!spin_until(woken)) {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+      wake_.wait(lock, woken);
+    }
+    {
+      std::lock_guard lock(mutex_);
       if (stopping_) return;
       seen = generation_;
     }

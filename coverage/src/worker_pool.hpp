@@ -1,6 +1,7 @@
 // WorkerPool: a fixed set of threads that run one fork-join job at a time; the caller joins in.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
@@ -36,10 +37,11 @@ class WorkerPool {
   const Task* task_ = nullptr;
   std::size_t count_ = 0;
   std::size_t next_ = 0;
-  std::size_t finished_ = 0;
-  std::size_t generation_ = 0;
+  // Written under mutex_, and read without it by the threads that spin before they sleep.
+  std::atomic<std::size_t> finished_{0};
+  std::atomic<std::size_t> generation_{0};
+  std::atomic<bool> stopping_{false};
   std::exception_ptr error_;
-  bool stopping_ = false;
 };
 
 }  // namespace ptzcov::coverage

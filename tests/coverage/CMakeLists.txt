@@ -8,7 +8,8 @@ add_executable(coverage_tests
   laws_test.cpp
   limits_test.cpp
   expected_test.cpp
-  obstacles_test.cpp)
+  obstacles_test.cpp
+  worker_pool_test.cpp)
 target_include_directories(coverage_tests PRIVATE ${PROJECT_SOURCE_DIR}/coverage/src)
 target_link_libraries(coverage_tests PRIVATE ptzcov_flags ptzcov_coverage ptzcov_scenario GTest::gtest_main)
 ptzcov_test_paths(coverage_tests SOURCES laws_test.cpp expected_test.cpp)
