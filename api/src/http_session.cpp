@@ -12,6 +12,7 @@
 #include <optional>
 #include <type_traits>
 
+#include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -56,7 +57,24 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
 
   ~HttpSession() override { state_->sessions.remove(this); }
 
+  // Called on the listener's strand; everything else of the session runs on its stream's. Once
+  // it is in the registry, shutdown() may close the stream there at any time, so the first
+  // read must start there too (as in Beast's examples), not on the listener's thread
+  // (ThreadSanitizer caught a close racing with the first read's start).
   void run() {
+    asio::dispatch(executor_,
+                   beast::bind_front_handler(&HttpSession::start, this->shared_from_this()));
+  }
+
+  void shutdown() override {
+    // Through the saved executor: after an upgrade stream_ is moved-from.
+    asio::post(executor_, [weak = this->weak_from_this()] {
+      if (auto self = weak.lock()) self->close_now();
+    });
+  }
+
+ private:
+  void start() {
     if (!state_->sessions.add(this->shared_from_this())) return;
     if constexpr (kTls) {
       lowest().expires_after(state_->header_timeout());
@@ -68,14 +86,6 @@ class HttpSession : public Session, public std::enable_shared_from_this<HttpSess
     }
   }
 
-  void shutdown() override {
-    // Through the saved executor: after an upgrade stream_ is moved-from.
-    asio::post(executor_, [weak = this->weak_from_this()] {
-      if (auto self = weak.lock()) self->close_now();
-    });
-  }
-
- private:
   beast::tcp_stream& lowest() { return beast::get_lowest_layer(stream_); }
 
   void on_handshake(beast::error_code ec) {
