@@ -39,7 +39,7 @@ case "$mode" in
     export TSAN_OPTIONS=${TSAN_OPTIONS:-second_deadlock_stack=1:history_size=4:log_path=$reports/tsan:suppressions=$root/tests/tsan.supp}
     PTZCOV_TARGETS="daemon_tests api_tests ptzcovd_tests coverage_tests" \
       "$root/scripts/build.sh" -DPTZCOV_SANITIZE=thread -DPTZCOV_BUILD_BENCH=OFF "$sanitizer_flags"
-    # and the core's thread pool (its spin-then-sleep hand-over)
+    # The core's thread pool too: its hand-over spins before it sleeps.
     ctest_args=(-R '^((daemon|api|ptzcovd)\.|coverage\.WorkerPool\.)')
     ;;
   *)
