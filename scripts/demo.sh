@@ -21,7 +21,7 @@ PTZCOVD_BIN=$PTZCOV_BUILD_DIR/tools/ptzcovd/ptzcovd
 out=$root/out/demo
 mkdir -p "$out"
 scene=$root/config/demo-scene.json
-fig4=$root/../shared/spec/scenarios/fig4_four_unlimited_mix32.json
+fig4=${PTZCOV_SHARED_DIR:-$root/../shared}/spec/scenarios/fig4_four_unlimited_mix32.json
 
 summary() {  # prints H at the first and last iteration of a trajectory on stdin
   python3 -c 'import json, sys; t = json.load(sys.stdin)["trajectory"]; print("   H %.4f -> %.4f after %d iterations" % (t[0]["H"], t[-1]["H"], t[-1]["iteration"]))'

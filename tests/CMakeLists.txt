@@ -1,6 +1,18 @@
 # Tests: one subdirectory per layer; each registers its gtest binaries with CTest.
-# Shared fixtures live beside the clone (../shared/fixtures); tests get the path as a macro.
-set(PTZCOV_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder (spec, fixtures)")
+# Shared fixtures live beside the clone (../shared: spec/ and fixtures/), or where the
+# PTZCOV_SHARED_DIR environment variable says; tests get the path as a macro. Without them most
+# tests fail on missing files, so configuring stops here and says so instead.
+if(DEFINED ENV{PTZCOV_SHARED_DIR})
+  set(_shared_default "$ENV{PTZCOV_SHARED_DIR}")
+else()
+  set(_shared_default "${PROJECT_SOURCE_DIR}/../shared")
+endif()
+set(PTZCOV_SHARED_DIR "${_shared_default}" CACHE PATH "The shared/ folder (spec, fixtures)")
+if(NOT IS_DIRECTORY "${PTZCOV_SHARED_DIR}/spec" OR NOT IS_DIRECTORY "${PTZCOV_SHARED_DIR}/fixtures")
+  message(FATAL_ERROR "PTZCOV_SHARED_DIR: ${PTZCOV_SHARED_DIR} has no spec/ and fixtures/ (the "
+                      "shared folder the tests read); put the clone beside it, or set "
+                      "PTZCOV_SHARED_DIR (environment or -D) to it")
+endif()
 include(GoogleTest)
 
 # ptzcov_test_paths(<target> [PROGRAMS <program>...] SOURCES <source>...)
